@@ -1,0 +1,124 @@
+// tms/backend/openmp.hpp: the host backend. Storage is std::vector, kernels are OpenMP loops.
+// Every algorithm tms needs from a backend is here; the CUDA backend (tms/backend/cuda.hpp) provides
+// the same functions over Thrust. Nothing else in tms is backend-specific.
+#pragma once
+
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+#include "tms/config.hpp"
+
+namespace tms {
+
+struct OpenMP {
+  static constexpr const char* name = "openmp";
+  template <class T>
+  using vector = std::vector<T>;
+  int threads = 0;  // OpenMP threads for tms kernels; 0 = the OpenMP default (OMP_NUM_THREADS)
+
+  int thread_count() const {
+#if defined(_OPENMP)
+    return threads > 0 ? threads : omp_get_max_threads();
+#else
+    return 1;
+#endif
+  }
+};
+
+template <class T>
+T* raw(std::vector<T>& v) { return v.data(); }
+template <class T>
+const T* raw(const std::vector<T>& v) { return v.data(); }
+
+template <class T>
+std::vector<T> to_host(const OpenMP&, const std::vector<T>& v) { return v; }
+template <class T>
+void from_host(const OpenMP&, const std::vector<T>& h, std::vector<T>& v) { v = h; }
+
+// f(i) for i in [0, n), statically scheduled (each thread gets one contiguous block).
+template <class F>
+void parallel_for(const OpenMP& b, std::size_t n, F f) {
+  const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) num_threads(b.thread_count())
+  for (std::ptrdiff_t i = 0; i < m; ++i) f(static_cast<std::size_t>(i));
+}
+
+namespace detail {
+// Fixed-size chunks make host reductions independent of the thread count (bit-identical sums).
+inline constexpr std::size_t reduce_chunk = 2048;
+}
+
+// Sum of f(i): chunk sums in parallel, then the chunk sums in order: deterministic for any thread count.
+template <class F>
+double reduce_sum(const OpenMP& b, std::size_t n, F f) {
+  const std::size_t chunks = (n + detail::reduce_chunk - 1) / detail::reduce_chunk;
+  std::vector<double> partial(chunks, 0.0);
+  parallel_for(b, chunks, [&](std::size_t c) {
+    double s = 0.0;
+    const std::size_t e = std::min(n, (c + 1) * detail::reduce_chunk);
+    for (std::size_t i = c * detail::reduce_chunk; i < e; ++i) s += f(i);
+    partial[c] = s;
+  });
+  double s = 0.0;
+  for (double p : partial) s += p;
+  return s;
+}
+
+template <class F>
+double reduce_max(const OpenMP& b, std::size_t n, F f) {
+  double m = -std::numeric_limits<double>::infinity();
+  const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static) reduction(max : m) num_threads(b.thread_count())
+  for (std::ptrdiff_t i = 0; i < k; ++i) m = std::max(m, static_cast<double>(f(static_cast<std::size_t>(i))));
+  return m;
+}
+
+template <class F>
+double reduce_min(const OpenMP& b, std::size_t n, F f) {
+  return -reduce_max(b, n, [&](std::size_t i) { return -static_cast<double>(f(i)); });
+}
+
+// out[i] = sum_{k<i} in[k]; returns the total. out may alias in.
+template <class T>
+T exclusive_scan(const OpenMP&, const std::vector<T>& in, std::vector<T>& out) {
+  const std::size_t n = in.size();
+  out.resize(n);
+  T s{};
+  for (std::size_t i = 0; i < n; ++i) {
+    const T v = in[i];
+    out[i] = s;
+    s += v;
+  }
+  return s;
+}
+
+// Sorts values by keys, keeping the order of equal keys (deterministic).
+template <class K, class V>
+void stable_sort_by_key(const OpenMP&, std::vector<K>& keys, std::vector<V>& values) {
+  const std::size_t n = keys.size();
+  std::vector<std::uint32_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0u);
+  std::stable_sort(perm.begin(), perm.end(), [&](std::uint32_t a, std::uint32_t b) { return keys[a] < keys[b]; });
+  std::vector<K> k2(n);
+  std::vector<V> v2(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    k2[i] = keys[perm[i]];
+    v2[i] = values[perm[i]];
+  }
+  keys.swap(k2);
+  values.swap(v2);
+}
+
+// Makes sure every kernel launched so far has finished (a no-op on the host).
+inline void fence(const OpenMP&) {}
+
+}  // namespace tms

@@ -1,0 +1,80 @@
+// tms/concepts.hpp: what each policy of a Simulation must provide. Simulation<...> checks its
+// arguments against these and rejects a bad policy with one sentence (see the static_asserts in
+// tms/core/simulation.hpp). Each concept is testable alone: static_assert(!ContactLaw<Broken>).
+#pragma once
+
+#include <concepts>
+#include <cstddef>
+#include <type_traits>
+
+#include "tms/contact/geometry.hpp"
+
+namespace tms {
+
+// ---- contact laws --------------------------------------------------------------------------
+// A contact law is a struct with a nested aggregate Params (SI constants, precomputed on the host), a
+// nested trivially copyable State (per-contact history that survives neighbour-list rebuilds), and
+//   static ContactForce eval(const Params&, const ContactGeometry&, State&);   // per step
+//   static State initial_state(const Params&, const ContactGeometry&, bool at_start);
+// where at_start is true for contacts present when the simulation starts (the green body).
+template <class L>
+concept ContactLaw = requires { typename L::Params; typename L::State; } &&
+    std::is_trivially_copyable_v<typename L::State> && std::is_default_constructible_v<typename L::State> &&
+    requires(const typename L::Params& p, const ContactGeometry& g, typename L::State& s) {
+      { L::eval(p, g, s) } -> std::same_as<ContactForce>;
+      { L::initial_state(p, g, true) } -> std::same_as<typename L::State>;
+    };
+
+// A law that returns implicit (stiff) damping coefficients declares `static constexpr bool
+// implicit_damping = true;` so the integrator solves for them; the default is explicit only.
+template <class L>
+constexpr bool has_implicit_damping() {
+  if constexpr (requires { L::implicit_damping; }) return L::implicit_damping;
+  else return false;
+}
+
+// ---- thermal mechanisms --------------------------------------------------------------------
+// What a surface (per-particle) mechanism sees of one particle.
+struct SurfaceContext {
+  double radius = 0;                    // R [m]
+  double temperature = 0;               // T [K]
+  double environment_temperature = 0;   // T_env(t) [K], from the furnace program
+  unsigned flags = 0;                   // particle flags (tms::flag::outer, ...)
+};
+
+// A pair mechanism (conduction): static double heat_into_i(const Params&, const ContactGeometry&)
+// returns the heat flow into i [W]; j receives the opposite, so the pair conserves heat exactly.
+template <class M>
+concept PairHeatMechanism = requires { typename M::Params; } &&
+    requires(const typename M::Params& p, const ContactGeometry& g) {
+      { M::heat_into_i(p, g) } -> std::convertible_to<double>;
+    };
+
+// A particle mechanism (radiation, convection): static double heat(const Params&, const
+// SurfaceContext&) returns the heat flow into the particle [W].
+template <class M>
+concept ParticleHeatMechanism = requires { typename M::Params; } &&
+    requires(const typename M::Params& p, const SurfaceContext& c) {
+      { M::heat(p, c) } -> std::convertible_to<double>;
+    };
+
+template <class M>
+concept ThermalMechanism = PairHeatMechanism<M> || ParticleHeatMechanism<M>;
+
+// Material properties: specific heat c_p(T) [J/(kg K)] and conductivity kappa(T) [W/(m K)], T in K.
+template <class P>
+concept MaterialProperties = requires { typename P::Params; } &&
+    requires(const typename P::Params& p, double T) {
+      { P::heat_capacity(p, T) } -> std::convertible_to<double>;
+      { P::conductivity(p, T) } -> std::convertible_to<double>;
+    };
+
+// ---- backends ------------------------------------------------------------------------------
+// A backend is a tag type with an instance (ArborX/Thrust style) that every algorithm takes first.
+// It names its storage (`template <class T> using vector`) and provides parallel_for, reductions,
+// scans and sorts as free functions found by argument-dependent lookup in namespace tms.
+template <class B>
+concept Backend = requires { typename B::template vector<double>; typename B::template vector<int>; } &&
+    requires { { B::name } -> std::convertible_to<const char*>; };
+
+}  // namespace tms

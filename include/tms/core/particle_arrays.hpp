@@ -1,0 +1,96 @@
+// tms/core/particle_arrays.hpp: particle storage on a backend, structure of arrays in double
+// precision (a sintering step moves a particle ~1e-12 m in a 1e-5 m sample: float cannot resolve it).
+//
+// ParticleArrays<B> owns the arrays; ParticleView is a bundle of raw pointers that kernels capture by
+// value. A view is invalidated by any resize of the arrays it was taken from (as Cabana's slices are).
+#pragma once
+
+#include <cstddef>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+#include "tms/concepts.hpp"
+#include "tms/core/particles.hpp"
+#include "tms/core/vec3.hpp"
+
+namespace tms {
+
+// Non-owning view of the particle fields, for kernels.
+struct ParticleView {
+  Vec3* position;          // x [m]
+  Vec3* velocity;          // v [m/s]
+  Vec3* angular_velocity;  // w [rad/s]
+  Vec3* force;             // total force of the last step [N]
+  Vec3* torque;            // total torque of the last step [N m]
+  double* radius;          // R [m]
+  double* mass;            // mechanical mass S_m * rho * V [kg] (MODEL.md 1)
+  double* thermal_mass;    // real mass rho * V [kg] (MODEL.md 1)
+  double* temperature;     // T [K]
+  double* heat_flow;       // total heat flow into the particle of the last step [W]
+  double* conductivity;    // kappa(T) [W/(m K)], refreshed after each temperature update
+  int* material;           // material index
+  unsigned* flags;         // tms::flag bits
+  std::size_t size;
+};
+
+template <Backend B>
+struct ParticleArrays {
+  template <class T>
+  using vec = typename B::template vector<T>;
+
+  vec<Vec3> position, velocity, angular_velocity, force, torque;
+  vec<double> radius, mass, thermal_mass, temperature, heat_flow, conductivity;
+  vec<int> material;
+  vec<unsigned> flags;
+
+  std::size_t size() const { return position.size(); }
+
+  ParticleView view() {
+    return {raw(position),  raw(velocity),     raw(angular_velocity), raw(force),     raw(torque),
+            raw(radius),    raw(mass),         raw(thermal_mass),     raw(temperature), raw(heat_flow),
+            raw(conductivity), raw(material),  raw(flags),            size()};
+  }
+
+  // Uploads a host ParticleSet. Masses from the true density and the mechanical mass scale S_m.
+  void assign(const B& backend, ParticleSet p, double density, double mass_scale) {
+    p.complete();
+    const std::size_t n = p.size();
+    std::vector<double> m(n), mt(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const double r = p.radius[i];
+      if (!(r > 0.0))
+        throw std::invalid_argument("tms: particle " + std::to_string(i) + " has radius " + std::to_string(r) +
+                                    " m; radii must be > 0");
+      mt[i] = density * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+      m[i] = mass_scale * mt[i];
+    }
+    from_host(backend, p.position, position);
+    from_host(backend, p.velocity, velocity);
+    from_host(backend, p.angular_velocity, angular_velocity);
+    from_host(backend, std::vector<Vec3>(n), force);
+    from_host(backend, std::vector<Vec3>(n), torque);
+    from_host(backend, p.radius, radius);
+    from_host(backend, m, mass);
+    from_host(backend, mt, thermal_mass);
+    from_host(backend, p.temperature, temperature);
+    from_host(backend, std::vector<double>(n, 0.0), heat_flow);
+    from_host(backend, std::vector<double>(n, 0.0), conductivity);
+    from_host(backend, p.material, material);
+    from_host(backend, p.flags, flags);
+  }
+
+  ParticleSet download(const B& backend) const {
+    ParticleSet p;
+    p.position = to_host(backend, position);
+    p.radius = to_host(backend, radius);
+    p.velocity = to_host(backend, velocity);
+    p.angular_velocity = to_host(backend, angular_velocity);
+    p.temperature = to_host(backend, temperature);
+    p.material = to_host(backend, material);
+    p.flags = to_host(backend, flags);
+    return p;
+  }
+};
+
+}  // namespace tms

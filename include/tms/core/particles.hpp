@@ -1,0 +1,58 @@
+// tms/core/particles.hpp: particles on the host (ParticleSet, what samples and io produce and
+// consume) and the flags they carry. The backend-resident storage is tms/core/particle_arrays.hpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "tms/core/vec3.hpp"
+
+namespace tms {
+
+// Bit flags per particle.
+namespace flag {
+inline constexpr unsigned outer = 1u << 0;   // in the outer layer: radiation and convection act (MODEL.md 6)
+inline constexpr unsigned defect = 1u << 1;  // borders an artificial pore (for output)
+inline constexpr unsigned fixed = 1u << 2;   // does not move (walls, probes); still exchanges heat
+}  // namespace flag
+
+// Host-side particles, structure of arrays, SI units. Velocities, angular velocities, temperatures,
+// materials and flags may be left empty: `complete()` fills them with defaults (at rest, 298.15 K,
+// material 0, no flags).
+struct ParticleSet {
+  std::vector<Vec3> position;          // [m]
+  std::vector<double> radius;          // [m]
+  std::vector<Vec3> velocity;          // [m/s]
+  std::vector<Vec3> angular_velocity;  // [rad/s]
+  std::vector<double> temperature;     // [K]
+  std::vector<int> material;           // index into the material table (0 for one material)
+  std::vector<unsigned> flags;         // tms::flag bits
+
+  std::size_t size() const { return position.size(); }
+
+  void add(const Vec3& x, double r, const Vec3& v = {}, const Vec3& w = {}, double T = 298.15,
+           unsigned f = 0, int mat = 0) {
+    complete();
+    position.push_back(x);
+    radius.push_back(r);
+    velocity.push_back(v);
+    angular_velocity.push_back(w);
+    temperature.push_back(T);
+    material.push_back(mat);
+    flags.push_back(f);
+  }
+
+  // Fills the optional fields to size() with their defaults.
+  void complete(double default_temperature = 298.15) {
+    const std::size_t n = position.size();
+    if (radius.size() < n) radius.resize(n, 0.0);
+    if (velocity.size() < n) velocity.resize(n);
+    if (angular_velocity.size() < n) angular_velocity.resize(n);
+    if (temperature.size() < n) temperature.resize(n, default_temperature);
+    if (material.size() < n) material.resize(n, 0);
+    if (flags.size() < n) flags.resize(n, 0u);
+  }
+};
+
+}  // namespace tms

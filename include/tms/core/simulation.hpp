@@ -1,0 +1,519 @@
+// tms/core/simulation.hpp: Simulation<Backend, ContactLaw, Heat, Integrator, Search>, the loop
+// template that runs any composition of policies (HOOMD's PotentialPair<Evaluator> is the model).
+//
+// One step, all on the backend:
+//   1. (when the largest displacement exceeds skin/2) rebuild the half Verlet list and carry every
+//      contact's state over, keyed by the pair;
+//   2. pair kernel: geometry, contact law, pair heat mechanisms; results stored per pair;
+//   3. particle kernel: gather the pair results in a fixed order (no atomics: bit-identical runs),
+//      add surface heat, integrate translation, rotation and temperature.
+// A guard checks for NaN/Inf and for particles that move too far in one step, and stops the run with a
+// message naming the step, the particle and what to change.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <functional>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tms/concepts.hpp"
+#include "tms/contact/geometry.hpp"
+#include "tms/core/integrator.hpp"
+#include "tms/core/particle_arrays.hpp"
+#include "tms/core/particles.hpp"
+#include "tms/neighbor/verlet_list.hpp"
+#include "tms/thermal/heat_model.hpp"
+
+namespace tms {
+
+// Raised when a run goes numerically unstable; the message says what happened and what to change.
+struct InstabilityError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SimulationConfig {
+  double time_step = 1e-3;         // dt [s]
+  double density = 3950.0;         // true density rho [kg/m^3]: thermal mass rho V (MODEL.md 1)
+  double mass_scale = 1.0;         // S_m: mechanical mass S_m rho V (MODEL.md 1; the paper uses 1.8e19)
+  double skin = 0.0;               // Verlet skin [m]; 0 = 0.25 x the largest radius
+  Vec3 gravity{};                  // body acceleration [m/s^2], on the mechanical mass
+  double environment_temperature = 298.15;  // T_env [K] until set otherwise
+  std::size_t guard_interval = 100;         // steps between stability checks (0: never)
+  double max_step_displacement = 0.05;      // guard: largest |v| dt / R allowed
+  bool check_heat_stability = true;         // refuse dt >= min C_i / sum_j G_ij (docs/heat.md)
+};
+
+// A contact as the host sees it.
+template <class State>
+struct ContactRecord {
+  int i, j;        // particles, i < j
+  double overlap;  // delta [m] (< 0: listed neighbour, not touching)
+  bool active;     // touching (has a contact state)
+  State state;
+};
+
+// Neighbour-search policy tag: the half Verlet list over a cell grid.
+struct VerletSearch {
+  template <Backend B>
+  using list = VerletList<B>;
+};
+
+template <class S, class B>
+concept NeighborSearch = Backend<B> && requires { typename S::template list<B>; } &&
+    requires(typename S::template list<B>& l, const B& b, const Vec3* x, const double* r, std::size_t n,
+             typename B::template vector<int>& map) {
+      l.build(b, x, r, n, 1.0);
+      { l.needs_rebuild(b, x, n) } -> std::convertible_to<bool>;
+      l.match_previous(b, map);
+      { l.view() } -> std::convertible_to<PairListView>;
+    };
+
+template <class B, class Law, class Heat = NoHeat, class Integ = Leapfrog, class Search = VerletSearch>
+class Simulation {
+  static_assert(Backend<B>, "a backend must name its storage (template <class T> using vector) and a name");
+  static_assert(ContactLaw<Law>,
+                "a contact law must provide nested Params and trivially copyable State, eval(Params, "
+                "ContactGeometry, State&) -> ContactForce and initial_state(Params, ContactGeometry, bool) -> State");
+  static_assert(HeatModel<Heat>, "a heat model must provide Params, enabled, heat_capacity, conductivity, "
+                                 "pair_heat, pair_conductance and particle_heat (use tms::Heat<...> or tms::NoHeat)");
+  static_assert(Integrator<Integ>, "an integrator must provide moves_particles and advance<Implicit>(ParticleUpdate, x, v, w)");
+  static_assert(NeighborSearch<Search, B>,
+                "a neighbour search must provide list<B> with build, needs_rebuild, match_previous and view");
+
+ public:
+  using backend_type = B;
+  using law_type = Law;
+  using heat_type = Heat;
+  using state_type = typename Law::State;
+  using list_type = typename Search::template list<B>;
+  template <class T>
+  using vec = typename B::template vector<T>;
+  static constexpr bool implicit = has_implicit_damping<Law>();
+
+  Simulation(B backend, const ParticleSet& particles, typename Law::Params law, typename Heat::Params heat = {},
+             SimulationConfig config = {})
+      : backend_(backend), law_(law), heat_(heat), config_(config) {
+    check_config();
+    particles_.assign(backend_, particles, config_.density, config_.mass_scale);
+    environment_temperature_ = config_.environment_temperature;
+    if (config_.skin <= 0.0) {
+      double rmax = 0;
+      for (double r : particles.radius) rmax = r > rmax ? r : rmax;
+      config_.skin = 0.25 * rmax;
+    }
+    refresh_properties();
+    rebuild(true);
+    if constexpr (Heat::enabled && Heat::has_pair_mechanisms)
+      if (config_.check_heat_stability) check_heat_step();
+  }
+
+  // ---- running -----------------------------------------------------------------------------
+  void step() {
+    if (environment_) environment_temperature_ = environment_(time_);
+    if constexpr (Integ::moves_particles)
+      if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
+    pair_kernel();
+    particle_kernel();
+    time_ += config_.time_step;
+    ++steps_;
+    if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
+  }
+  void run(std::size_t steps) {
+    for (std::size_t k = 0; k < steps; ++k) step();
+  }
+
+  // Furnace temperature read by the surface mechanisms: a constant, or a function of time called on
+  // the host before every step.
+  void set_environment_temperature(double T_env) {
+    environment_ = nullptr;
+    environment_temperature_ = T_env;
+  }
+  void set_environment(std::function<double(double)> T_env_of_time) { environment_ = std::move(T_env_of_time); }
+
+  // ---- state ----------------------------------------------------------------------------------
+  double time() const { return time_; }
+  std::size_t step_count() const { return steps_; }
+  double time_step() const { return config_.time_step; }
+  const SimulationConfig& config() const { return config_; }
+  double environment_temperature() const { return environment_temperature_; }
+  const typename Law::Params& law_params() const { return law_; }
+  const typename Heat::Params& heat_params() const { return heat_; }
+  const B& backend() const { return backend_; }
+  std::size_t size() const { return particles_.size(); }
+
+  ParticleSet particles() const { return particles_.download(backend_); }
+  // Backend-resident storage for observers (analysis kernels); do not resize.
+  ParticleArrays<B>& arrays() { return particles_; }
+  const ParticleArrays<B>& arrays() const { return particles_; }
+  const list_type& neighbor_list() const { return list_; }
+  const vec<state_type>& contact_states() const { return state_; }
+  const vec<unsigned char>& contact_active() const { return active_; }
+  std::size_t neighbor_builds() const { return list_.build_count(); }
+
+  std::vector<ContactRecord<state_type>> contacts() const {
+    const auto first = to_host(backend_, list_.first()), second = to_host(backend_, list_.second());
+    const auto st = to_host(backend_, state_);
+    const auto act = to_host(backend_, active_);
+    const auto x = to_host(backend_, particles_.position);
+    const auto r = to_host(backend_, particles_.radius);
+    std::vector<ContactRecord<state_type>> out(first.size());
+    for (std::size_t p = 0; p < first.size(); ++p) {
+      const int i = first[p], j = second[p];
+      out[p] = {i, j, r[i] + r[j] - norm(x[j] - x[i]), act[p] != 0, st[p]};
+    }
+    return out;
+  }
+
+  // ---- diagnostics (deterministic reductions) ---------------------------------------------------
+  // Kinetic energy with the mechanical masses, translation plus rotation [J].
+  double kinetic_energy() const {
+    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
+      const double I = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
+      return 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * I * norm2(p.angular_velocity[i]);
+    });
+  }
+  Vec3 linear_momentum() const {
+    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    return {reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].x; }),
+            reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].y; }),
+            reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].z; })};
+  }
+  // About the origin: sum m x cross v + I w.
+  Vec3 angular_momentum() const {
+    return {angular_momentum_component(0), angular_momentum_component(1), angular_momentum_component(2)};
+  }
+  double angular_momentum_component(int c) const {
+    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
+      const Vec3 l = p.mass[i] * cross(p.position[i], p.velocity[i]) +
+                     (0.4 * p.mass[i] * p.radius[i] * p.radius[i]) * p.angular_velocity[i];
+      return c == 0 ? l.x : (c == 1 ? l.y : l.z);
+    });
+  }
+  // Sum of m_i c_p(T_i) T_i [J] (the heat content for a constant c_p).
+  double total_heat_content() const {
+    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    const typename Heat::Params h = heat_;
+    return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
+      return p.thermal_mass[i] * Heat::heat_capacity(h, p.temperature[i]) * p.temperature[i];
+    });
+  }
+  // Largest stable heat step min_i C_i / sum_j G_ij [s] over the current contacts (infinite if none).
+  double max_stable_heat_step() {
+    if constexpr (!(Heat::enabled && Heat::has_pair_mechanisms)) {
+      return HUGE_VAL;
+    } else {
+      const std::size_t n = particles_.size();
+      vec<double> g(list_.pair_count());
+      double* G = raw(g);
+      const ParticleView p = particles_.view();
+      const PairListView l = list_.view();
+      const typename Heat::Params h = heat_;
+      const double dt = config_.time_step;
+      parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+        ContactGeometry geo;
+        make_geometry(p, l.first[k], l.second[k], dt, geo);
+        G[k] = geo.overlap > 0 ? Heat::pair_conductance(h, geo) : 0.0;
+      });
+      return reduce_min(backend_, n, TMS_LAMBDA(std::size_t i) {
+        double sum = 0;
+        for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
+        for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
+        const double C = p.thermal_mass[i] * Heat::heat_capacity(h, p.temperature[i]);
+        return sum > 0 ? C / sum : HUGE_VAL;
+      });
+    }
+  }
+
+  // Geometry of pair (i, j); public so that observers compute overlaps the same way.
+  static TMS_HD TMS_INLINE void make_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
+    const Vec3 d = p.position[j] - p.position[i];
+    g.distance = norm(d);
+    g.normal = g.distance > 0 ? d / g.distance : Vec3{0, 0, 1};
+    g.radius_i = p.radius[i];
+    g.radius_j = p.radius[j];
+    g.overlap = g.radius_i + g.radius_j - g.distance;
+    g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
+    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    g.relative_velocity = p.velocity[j] - p.velocity[i];
+    g.contact_velocity = g.relative_velocity + cross(p.angular_velocity[j], -g.radius_j * g.normal) -
+                         cross(p.angular_velocity[i], g.radius_i * g.normal);
+    g.temperature_i = p.temperature[i];
+    g.temperature_j = p.temperature[j];
+    g.conductivity_i = p.conductivity[i];
+    g.conductivity_j = p.conductivity[j];
+    g.dt = dt;
+  }
+
+ public:  // implementation; public because nvcc's extended lambdas may not live in private members
+  void check_config() const {
+    auto fail = [](const char* key, double v, const char* range) {
+      std::ostringstream s;
+      s << "tms::Simulation: " << key << " = " << v << " is out of range; allowed: " << range;
+      throw std::invalid_argument(s.str());
+    };
+    if (!(config_.time_step > 0) || !std::isfinite(config_.time_step)) fail("time_step", config_.time_step, "> 0 s");
+    if (!(config_.density > 0) || !std::isfinite(config_.density)) fail("density", config_.density, "> 0 kg/m^3");
+    if (!(config_.mass_scale > 0) || !std::isfinite(config_.mass_scale)) fail("mass_scale", config_.mass_scale, "> 0");
+    if (!(config_.skin >= 0) || !std::isfinite(config_.skin)) fail("skin", config_.skin, ">= 0 m (0: automatic)");
+    if (!(config_.max_step_displacement > 0)) fail("max_step_displacement", config_.max_step_displacement, "> 0");
+  }
+
+  void check_heat_step() {
+    const double limit = max_stable_heat_step();
+    if (config_.time_step >= limit) {
+      std::ostringstream s;
+      s << "tms::Simulation: time step " << config_.time_step << " s is too large for the heat equation: the "
+        << "explicit temperature update (eq. 11) is stable only for dt < min_i C_i / sum_j G_ij = " << limit
+        << " s at step " << steps_ << ". Use a time step below " << 0.9 * limit
+        << " s (or smaller conduction scaling S_l).";
+      throw InstabilityError(s.str());
+    }
+  }
+
+  void refresh_properties() {
+    if constexpr (Heat::enabled) {
+      const ParticleView p = particles_.view();
+      const typename Heat::Params h = heat_;
+      parallel_for(backend_, p.size, TMS_LAMBDA(std::size_t i) { p.conductivity[i] = Heat::conductivity(h, p.temperature[i]); });
+    }
+  }
+
+  void resize_pair_arrays(std::size_t np) {
+    pair_force_.resize(np);
+    pair_torque_.resize(np);
+    pair_heat_.resize(np);
+    if constexpr (implicit) {
+      pair_normal_.resize(np);
+      pair_damping_.resize(2 * np);
+    }
+  }
+
+  // Builds the list; carries contact state over by pair. At the start, every touching pair gets
+  // initial_state(..., at_start = true).
+  void rebuild(bool at_start) {
+    const std::size_t n = particles_.size();
+    list_.build(backend_, raw(particles_.position), raw(particles_.radius), n, config_.skin);
+    const std::size_t np = list_.pair_count();
+    vec<state_type> new_state(np);
+    vec<unsigned char> new_active(np);
+    state_type* ns = raw(new_state);
+    unsigned char* na = raw(new_active);
+    if (at_start) {
+      const ParticleView p = particles_.view();
+      const PairListView l = list_.view();
+      const typename Law::Params law = law_;
+      const double dt = config_.time_step;
+      parallel_for(backend_, np, TMS_LAMBDA(std::size_t k) {
+        ContactGeometry g;
+        make_geometry(p, l.first[k], l.second[k], dt, g);
+        if (g.overlap > 0) {
+          ns[k] = Law::initial_state(law, g, true);
+          na[k] = 1;
+        } else {
+          ns[k] = state_type{};
+          na[k] = 0;
+        }
+      });
+    } else {
+      list_.match_previous(backend_, map_);
+      const int* m = raw(map_);
+      const state_type* os = raw(state_);
+      const unsigned char* oa = raw(active_);
+      parallel_for(backend_, np, TMS_LAMBDA(std::size_t k) {
+        const int q = m[k];
+        ns[k] = q >= 0 ? os[q] : state_type{};
+        na[k] = q >= 0 ? oa[q] : static_cast<unsigned char>(0);
+      });
+    }
+    state_.swap(new_state);
+    active_.swap(new_active);
+    resize_pair_arrays(np);
+    if constexpr (Heat::enabled && Heat::has_pair_mechanisms)
+      if (!at_start && config_.check_heat_stability) check_heat_step();
+  }
+
+  void pair_kernel() {
+    const ParticleView p = particles_.view();
+    const PairListView l = list_.view();
+    const typename Law::Params law = law_;
+    const typename Heat::Params h = heat_;
+    const double dt = config_.time_step;
+    state_type* st = raw(state_);
+    unsigned char* act = raw(active_);
+    Vec3* pf = raw(pair_force_);
+    Vec3* pt = raw(pair_torque_);
+    double* ph = raw(pair_heat_);
+    Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
+    double* pd = implicit ? raw(pair_damping_) : nullptr;
+    parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+      (void)pn;  // nvcc: capture before use inside if constexpr
+      (void)pd;
+      ContactGeometry g;
+      make_geometry(p, l.first[k], l.second[k], dt, g);
+      if (!(g.overlap > 0)) {
+        act[k] = 0;
+        pf[k] = Vec3{};
+        pt[k] = Vec3{};
+        ph[k] = 0.0;
+        if constexpr (implicit) {
+          pd[2 * k] = 0.0;
+          pd[2 * k + 1] = 0.0;
+          pn[k] = g.normal;
+        }
+        return;
+      }
+      state_type s = act[k] ? st[k] : Law::initial_state(law, g, false);
+      const ContactForce f = Law::eval(law, g, s);
+      st[k] = s;
+      act[k] = 1;
+      pf[k] = f.force;
+      pt[k] = cross(g.normal, f.tangential);
+      ph[k] = Heat::pair_heat(h, g);
+      if constexpr (implicit) {
+        pd[2 * k] = f.normal_damping;
+        pd[2 * k + 1] = f.tangential_damping;
+        pn[k] = g.normal;
+      }
+    });
+  }
+
+  void particle_kernel() {
+    const ParticleView p = particles_.view();
+    const PairListView l = list_.view();
+    const typename Heat::Params h = heat_;
+    const double dt = config_.time_step;
+    const Vec3 gravity = config_.gravity;
+    const double T_env = environment_temperature_;
+    const Vec3* pf = raw(pair_force_);
+    const Vec3* pt = raw(pair_torque_);
+    const double* ph = raw(pair_heat_);
+    const Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
+    const double* pd = implicit ? raw(pair_damping_) : nullptr;
+    // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
+    if constexpr (implicit) velocity_next_.resize(p.size);
+    Vec3* v_next = implicit ? raw(velocity_next_) : nullptr;
+    parallel_for(backend_, p.size, TMS_LAMBDA(std::size_t ii) {
+      (void)pn;  // nvcc: capture before use inside if constexpr
+      (void)pd;
+      (void)h;
+      (void)T_env;
+      (void)v_next;
+      const int i = static_cast<int>(ii);
+      const double R = p.radius[i];
+      const double dt_ = dt;
+      Vec3 F = p.mass[i] * gravity, tau{};
+      double Q = 0.0;
+      Sym3 C{};
+      Vec3 Cv{};
+      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {  // i is `first`: receives the opposite
+        F -= pf[k];
+        tau -= R * pt[k];
+        Q += ph[k];
+        if constexpr (implicit) {
+          const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
+          C += c;
+          Cv += c * p.velocity[l.second[k]];
+        }
+      }
+      for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
+        const int k = l.reverse_pairs[r];
+        F += pf[k];
+        tau -= R * pt[k];
+        Q -= ph[k];
+        if constexpr (implicit) {
+          const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
+          C += c;
+          Cv += c * p.velocity[l.first[k]];
+        }
+      }
+      const unsigned fl = p.flags[i];
+      if constexpr (Heat::enabled) {
+        if constexpr (Heat::has_particle_mechanisms) Q += Heat::particle_heat(h, SurfaceContext{R, p.temperature[i], T_env, fl});
+        const double T = p.temperature[i];
+        const double Tn = T + dt_ * Q / (p.thermal_mass[i] * Heat::heat_capacity(h, T));  // eq. 11
+        p.temperature[i] = Tn;
+        p.conductivity[i] = Heat::conductivity(h, Tn);
+      }
+      p.force[i] = F;
+      p.torque[i] = tau;
+      p.heat_flow[i] = Q;
+      Vec3 x = p.position[i], v = p.velocity[i], w = p.angular_velocity[i];
+      if (!(fl & flag::fixed)) {
+        const ParticleUpdate u{dt_, p.mass[i], 0.4 * p.mass[i] * R * R, F, tau, C, Cv};
+        Integ::template advance<implicit>(u, x, v, w);
+      }
+      p.position[i] = x;
+      p.angular_velocity[i] = w;
+      if constexpr (implicit) v_next[i] = v;
+      else p.velocity[i] = v;
+    });
+    if constexpr (implicit) particles_.velocity.swap(velocity_next_);
+  }
+
+  // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step.
+  void guard() {
+    const ParticleView p = particles_.view();
+    const double dt = config_.time_step;
+    const double worst = reduce_max(backend_, p.size, TMS_LAMBDA(std::size_t i) -> double {
+      const Vec3 x = p.position[i], v = p.velocity[i], w = p.angular_velocity[i];
+      const double s = x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z + p.temperature[i];
+      if (!(s - s == 0.0)) return HUGE_VAL;  // NaN or Inf somewhere
+      return std::sqrt(norm2(v)) * dt / p.radius[i];
+    });
+    if (worst <= config_.max_step_displacement) return;
+    const ParticleSet host = particles();
+    std::size_t bad = 0;
+    double bad_value = -1;
+    bool non_finite = false;
+    for (std::size_t i = 0; i < host.size(); ++i) {
+      const Vec3 x = host.position[i], v = host.velocity[i], w = host.angular_velocity[i];
+      const double s = x.x + x.y + x.z + v.x + v.y + v.z + w.x + w.y + w.z + host.temperature[i];
+      if (!std::isfinite(s)) {
+        bad = i;
+        non_finite = true;
+        break;
+      }
+      const double d = norm(v) * dt / host.radius[i];
+      if (d > bad_value) {
+        bad_value = d;
+        bad = i;
+      }
+    }
+    std::ostringstream msg;
+    msg << "tms::Simulation: numerically unstable at step " << steps_ << " (t = " << time_ << " s): ";
+    if (non_finite)
+      msg << "particle " << bad << " has a NaN or infinite position, velocity or temperature. Likely cause: "
+          << "a time step too large for the contact stiffness or the heat equation, or an invalid input.";
+    else
+      msg << "kinetic-energy blow-up: particle " << bad << " moves " << bad_value
+          << " radii per step (limit " << config_.max_step_displacement << "). Likely cause: the time step "
+          << dt << " s is too large for the contact stiffness (keep dt below ~1/20 of the Hertz contact "
+          << "period, or raise the mass scale S_m).";
+    throw InstabilityError(msg.str());
+  }
+
+ private:
+  B backend_;
+  typename Law::Params law_;
+  typename Heat::Params heat_;
+  SimulationConfig config_;
+  ParticleArrays<B> particles_;
+  list_type list_;
+  vec<state_type> state_;
+  vec<unsigned char> active_;
+  vec<int> map_;
+  vec<Vec3> pair_force_, pair_torque_, pair_normal_, velocity_next_;
+  vec<double> pair_heat_, pair_damping_;
+  double time_ = 0.0, environment_temperature_ = 298.15;
+  std::size_t steps_ = 0;
+  std::function<double(double)> environment_;
+};
+
+}  // namespace tms
