@@ -23,7 +23,7 @@ struct ContactGeometry {
   double effective_radius = 0;  // R* = R_i R_j / (R_i + R_j) [m] (A.9)
   double effective_mass = 0;    // m* from the mechanical masses [kg] (A.8)
   Vec3 relative_velocity;       // v_j - v_i, translational [m/s]
-  Vec3 contact_velocity;        // v_j - v_i + w_j x (-R_j n) - w_i x (R_i n) [m/s] (MODEL.md 2)
+  Vec3 contact_velocity;        // v_j - v_i + w_j x (-a_j n) - w_i x (a_i n), a = R - delta/2 [m/s]
   double temperature_i = 0, temperature_j = 0;  // [K]
   double conductivity_i = 0, conductivity_j = 0;  // kappa(T_i), kappa(T_j) [W/(m K)]
   double dt = 0;                // time step [s]
@@ -44,7 +44,8 @@ struct ContactGeometry {
 // What a contact law returns for one pair.
 //  * force: total explicit force on j [N]; i receives -force.
 //  * tangential: the part of `force` that acts at the contact point and so exerts torques
-//    (torque on i = (R_i n) x (-tangential), on j = (-R_j n) x tangential). Zero for laws without torque.
+//    (torque on i = (a_i n) x (-tangential), on j = (-a_j n) x tangential, with the arms a = R - delta/2
+//    to the contact point, so that angular momentum is conserved exactly). Zero for laws without torque.
 //  * normal_damping, tangential_damping: viscous coefficients c_n, c_t [kg/s] of a dashpot on the
 //    *translational* relative velocity that the integrator applies implicitly (stiff sintering
 //    viscosity, MODEL.md 3.2). Such a force is NOT included in `force`. Laws whose damping is not stiff

@@ -242,8 +242,11 @@ class Simulation {
     g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
     g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
     g.relative_velocity = p.velocity[j] - p.velocity[i];
-    g.contact_velocity = g.relative_velocity + cross(p.angular_velocity[j], -g.radius_j * g.normal) -
-                         cross(p.angular_velocity[i], g.radius_i * g.normal);
+    // Lever arms to the contact point, R - delta/2 (their sum is the distance, so torques conserve
+    // angular momentum exactly; MODEL.md 2 writes R_i, R_j, which differs by O(delta/R)).
+    const double half = 0.5 * g.overlap;
+    g.contact_velocity = g.relative_velocity + cross(p.angular_velocity[j], -(g.radius_j - half) * g.normal) -
+                         cross(p.angular_velocity[i], (g.radius_i - half) * g.normal);
     g.temperature_i = p.temperature[i];
     g.temperature_j = p.temperature[j];
     g.conductivity_i = p.conductivity[i];
@@ -289,6 +292,7 @@ class Simulation {
     pair_force_.resize(np);
     pair_torque_.resize(np);
     pair_heat_.resize(np);
+    pair_half_overlap_.resize(np);
     if constexpr (implicit) {
       pair_normal_.resize(np);
       pair_damping_.resize(2 * np);
@@ -350,6 +354,7 @@ class Simulation {
     Vec3* pf = raw(pair_force_);
     Vec3* pt = raw(pair_torque_);
     double* ph = raw(pair_heat_);
+    double* pa = raw(pair_half_overlap_);
     Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
     double* pd = implicit ? raw(pair_damping_) : nullptr;
     parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
@@ -362,6 +367,7 @@ class Simulation {
         pf[k] = Vec3{};
         pt[k] = Vec3{};
         ph[k] = 0.0;
+        pa[k] = 0.0;
         if constexpr (implicit) {
           pd[2 * k] = 0.0;
           pd[2 * k + 1] = 0.0;
@@ -375,6 +381,7 @@ class Simulation {
       act[k] = 1;
       pf[k] = f.force;
       pt[k] = cross(g.normal, f.tangential);
+      pa[k] = 0.5 * g.overlap;
       ph[k] = Heat::pair_heat(h, g);
       if constexpr (implicit) {
         pd[2 * k] = f.normal_damping;
@@ -394,6 +401,7 @@ class Simulation {
     const Vec3* pf = raw(pair_force_);
     const Vec3* pt = raw(pair_torque_);
     const double* ph = raw(pair_heat_);
+    const double* pa = raw(pair_half_overlap_);
     const Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
     const double* pd = implicit ? raw(pair_damping_) : nullptr;
     // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
@@ -414,7 +422,7 @@ class Simulation {
       Vec3 Cv{};
       for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {  // i is `first`: receives the opposite
         F -= pf[k];
-        tau -= R * pt[k];
+        tau -= (R - pa[k]) * pt[k];  // torque (a_i n) x (-F_t), arm a_i = R_i - delta/2
         Q += ph[k];
         if constexpr (implicit) {
           const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
@@ -425,7 +433,7 @@ class Simulation {
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
         const int k = l.reverse_pairs[r];
         F += pf[k];
-        tau -= R * pt[k];
+        tau -= (R - pa[k]) * pt[k];  // torque (-a_j n) x F_t
         Q -= ph[k];
         if constexpr (implicit) {
           const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
@@ -510,7 +518,7 @@ class Simulation {
   vec<unsigned char> active_;
   vec<int> map_;
   vec<Vec3> pair_force_, pair_torque_, pair_normal_, velocity_next_;
-  vec<double> pair_heat_, pair_damping_;
+  vec<double> pair_heat_, pair_half_overlap_, pair_damping_;
   double time_ = 0.0, environment_temperature_ = 298.15;
   std::size_t steps_ = 0;
   std::function<double(double)> environment_;

@@ -44,17 +44,19 @@ std::vector<T> to_host(const OpenMP&, const std::vector<T>& v) { return v; }
 template <class T>
 void from_host(const OpenMP&, const std::vector<T>& h, std::vector<T>& v) { v = h; }
 
+namespace detail {
+// Fixed-size chunks make host reductions independent of the thread count (bit-identical sums).
+inline constexpr std::size_t reduce_chunk = 2048;
+// Loops shorter than this run on the calling thread: a parallel region costs more than they do.
+inline constexpr std::ptrdiff_t parallel_threshold = 2048;
+}  // namespace detail
+
 // f(i) for i in [0, n), statically scheduled (each thread gets one contiguous block).
 template <class F>
 void parallel_for(const OpenMP& b, std::size_t n, F f) {
   const std::ptrdiff_t m = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) num_threads(b.thread_count())
+#pragma omp parallel for schedule(static) num_threads(b.thread_count()) if (m > detail::parallel_threshold)
   for (std::ptrdiff_t i = 0; i < m; ++i) f(static_cast<std::size_t>(i));
-}
-
-namespace detail {
-// Fixed-size chunks make host reductions independent of the thread count (bit-identical sums).
-inline constexpr std::size_t reduce_chunk = 2048;
 }
 
 // Sum of f(i): chunk sums in parallel, then the chunk sums in order: deterministic for any thread count.
@@ -77,7 +79,7 @@ template <class F>
 double reduce_max(const OpenMP& b, std::size_t n, F f) {
   double m = -std::numeric_limits<double>::infinity();
   const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(max : m) num_threads(b.thread_count())
+#pragma omp parallel for schedule(static) reduction(max : m) num_threads(b.thread_count()) if (k > detail::parallel_threshold)
   for (std::ptrdiff_t i = 0; i < k; ++i) m = std::max(m, static_cast<double>(f(static_cast<std::size_t>(i))));
   return m;
 }
