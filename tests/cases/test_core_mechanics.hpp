@@ -289,3 +289,25 @@ TEST_CASE("Concepts: broken policies are rejected, the shipped ones accepted") {
   static_assert(tms::Integrator<tms::Leapfrog> && tms::Integrator<tms::Frozen>);
   static_assert(tms::HeatModel<tms::NoHeat>);
 }
+
+TEST_CASE_TEMPLATE("Simulation: a run resumed from a checkpoint continues bit-identically", B, TMS_TEST_BACKENDS) {
+  const auto ps = tms_test::random_cloud(300, 1e-4, 21, 0.25);
+  const auto law = tms::HertzMindlin::make(1e8, 0.3, 0.4, 0.5);
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 2e-7;
+  using Sim = tms::Simulation<B, tms::HertzMindlin>;
+  Sim straight(B{}, ps, law, {}, cfg);
+  straight.run(2000);
+  Sim first(B{}, ps, law, {}, cfg);
+  first.run(1000);
+  const auto cp = first.checkpoint();
+  CHECK(!cp.contacts.empty());  // there is contact state to carry
+  Sim resumed(B{}, cp, law, {}, cfg);
+  CHECK(resumed.step_count() == 1000);
+  resumed.run(1000);
+  const auto a = straight.particles(), b = resumed.particles();
+  CHECK(tms_test::bitwise_equal(a.position, b.position));
+  CHECK(tms_test::bitwise_equal(a.angular_velocity, b.angular_velocity));
+  CHECK(straight.time() == resumed.time());
+}

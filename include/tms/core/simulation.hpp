@@ -57,6 +57,17 @@ struct ContactRecord {
   State state;
 };
 
+// Everything a run needs to continue bit-identically: the particles (positions, velocities, spins,
+// temperatures, flags), the clock and every contact's state. The neighbour list is rebuilt on resume;
+// results do not depend on when it was built (each pair's state is keyed by the pair).
+template <class State>
+struct Checkpoint {
+  ParticleSet particles;
+  double time = 0;
+  std::size_t steps = 0;
+  std::vector<ContactRecord<State>> contacts;  // active contacts only are needed
+};
+
 // Neighbour-search policy tag: the half Verlet list over a cell grid.
 struct VerletSearch {
   template <Backend B>
@@ -97,6 +108,11 @@ class Simulation {
 
   Simulation(B backend, const ParticleSet& particles, typename Law::Params law, typename Heat::Params heat = {},
              SimulationConfig config = {})
+      : Simulation(backend, particles, law, heat, config, false) {}
+
+ private:
+  Simulation(B backend, const ParticleSet& particles, typename Law::Params law, typename Heat::Params heat,
+             SimulationConfig config, bool restoring)
       : backend_(backend), law_(law), heat_(heat), config_(config) {
     check_config();
     particles_.assign(backend_, particles, config_.density, config_.mass_scale);
@@ -107,9 +123,49 @@ class Simulation {
       config_.skin = 0.25 * rmax;
     }
     refresh_properties();
-    rebuild(true);
+    rebuild(!restoring);
     if constexpr (Heat::enabled && Heat::has_pair_mechanisms)
       if (config_.check_heat_stability) check_heat_step();
+  }
+
+ public:
+
+  // Resumes from a checkpoint taken with checkpoint() (same policies and parameters).
+  Simulation(B backend, const Checkpoint<typename Law::State>& cp, typename Law::Params law,
+             typename Heat::Params heat = {}, SimulationConfig config = {})
+      : Simulation(backend, cp.particles, law, heat, config, /*restoring=*/true) {
+    time_ = cp.time;
+    steps_ = cp.steps;
+    restore_contacts(cp.contacts);
+  }
+
+  Checkpoint<typename Law::State> checkpoint() const {
+    Checkpoint<typename Law::State> cp;
+    cp.particles = particles();
+    cp.time = time_;
+    cp.steps = steps_;
+    for (const auto& c : contacts())
+      if (c.active) cp.contacts.push_back(c);
+    return cp;
+  }
+
+  // Sets the state of the listed contacts (pairs not in the current neighbour list are ignored: they
+  // are farther apart than the skin, so not touching); every other pair becomes untouched.
+  void restore_contacts(const std::vector<ContactRecord<typename Law::State>>& records) {
+    const auto first = to_host(backend_, list_.first()), second = to_host(backend_, list_.second());
+    const auto offsets = to_host(backend_, list_.offsets());
+    std::vector<state_type> st(first.size());
+    std::vector<unsigned char> act(first.size(), 0);
+    for (const auto& c : records) {
+      if (c.i < 0 || static_cast<std::size_t>(c.i) + 1 >= offsets.size()) continue;
+      for (int k = offsets[c.i]; k < offsets[c.i + 1]; ++k)
+        if (second[k] == c.j) {
+          st[k] = c.state;
+          act[k] = c.active ? 1 : 0;
+        }
+    }
+    from_host(backend_, st, state_);
+    from_host(backend_, act, active_);
   }
 
   // ---- running -----------------------------------------------------------------------------
