@@ -54,11 +54,37 @@ void from_host(const Cuda&, const std::vector<T>& h, thrust::device_vector<T>& v
   if (!h.empty()) thrust::copy(h.begin(), h.end(), v.begin());
 }
 
+#if defined(__CUDACC__) && THRUST_DEVICE_SYSTEM == THRUST_DEVICE_SYSTEM_CUDA
+namespace detail {
+// One element per thread, one copy of the body: thrust::for_each inlines the body twice (full and
+// partial tiles) and the compiler may contract floating-point operations differently in each copy,
+// which would make a result depend on where its index falls in a tile.
+template <class F>
+__global__ void for_each_index(std::size_t n, F f) {
+  const std::size_t i = static_cast<std::size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < n) f(i);
+}
+inline void check_launch(const char* what) {
+  const cudaError_t e = cudaGetLastError();
+  if (e != cudaSuccess) throw std::runtime_error(std::string("tms::Cuda: ") + what + ": " + cudaGetErrorString(e));
+}
+}  // namespace detail
+
+template <class F>
+void parallel_for(const Cuda&, std::size_t n, F f) {
+  if (n == 0) return;
+  constexpr unsigned block = 256;
+  const std::size_t grid = (n + block - 1) / block;
+  detail::for_each_index<<<static_cast<unsigned>(grid), block>>>(n, f);
+  detail::check_launch("kernel launch");
+}
+#else
 template <class F>
 void parallel_for(const Cuda&, std::size_t n, F f) {
   if (n == 0) return;
   thrust::for_each_n(thrust::device, thrust::counting_iterator<std::size_t>(0), n, f);
 }
+#endif
 
 namespace detail {
 template <class F>
