@@ -416,6 +416,7 @@ class Simulation {
     parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
       (void)pn;  // nvcc: capture before use inside if constexpr
       (void)pd;
+      (void)h;
       ContactGeometry g;
       make_geometry(p, l.first[k], l.second[k], dt, g);
       if (!(g.overlap > 0)) {
@@ -438,7 +439,7 @@ class Simulation {
       pf[k] = f.force;
       pt[k] = cross(g.normal, f.tangential);
       pa[k] = 0.5 * g.overlap;
-      ph[k] = Heat::pair_heat(h, g);
+      if constexpr (Heat::has_pair_mechanisms) ph[k] = Heat::pair_heat(h, g);
       if constexpr (implicit) {
         pd[2 * k] = f.normal_damping;
         pd[2 * k + 1] = f.tangential_damping;
@@ -467,6 +468,7 @@ class Simulation {
       (void)pn;  // nvcc: capture before use inside if constexpr
       (void)pd;
       (void)h;
+      (void)ph;
       (void)T_env;
       (void)v_next;
       const int i = static_cast<int>(ii);
@@ -479,7 +481,7 @@ class Simulation {
       for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {  // i is `first`: receives the opposite
         F -= pf[k];
         tau -= (R - pa[k]) * pt[k];  // torque (a_i n) x (-F_t), arm a_i = R_i - delta/2
-        Q += ph[k];
+        if constexpr (Heat::has_pair_mechanisms) Q += ph[k];
         if constexpr (implicit) {
           const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
           C += c;
@@ -490,7 +492,7 @@ class Simulation {
         const int k = l.reverse_pairs[r];
         F += pf[k];
         tau -= (R - pa[k]) * pt[k];  // torque (-a_j n) x F_t
-        Q -= ph[k];
+        if constexpr (Heat::has_pair_mechanisms) Q -= ph[k];
         if constexpr (implicit) {
           const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
           C += c;
