@@ -1,0 +1,31 @@
+// tms-fire: fast firing of a powder compact in a virtual furnace (MODEL.md 6-9). The command line
+// only; the application is fire_app.hpp. docs/fast_firing.md describes the scenario keys and outputs.
+//
+//   tms-fire [SCENARIO.toml] [--out DIR] [--set section.key=value ...] [--backend openmp|cuda]
+//            [--threads N] [--resume DIR] [--dry-run] [--quiet]
+#include <CLI/CLI.hpp>
+
+#include "fire_app.hpp"
+
+int main(int argc, char** argv) {
+  fire::Options opt;
+  CLI::App app{"tms-fire: fire a green body in a virtual furnace and write the paper's observables.\n"
+               "Without a scenario it runs the built-in default: a scaled-down 1350 C instantaneous firing of an\n"
+               "Al2O3 cylinder (about 3000 particles, a few minutes on 2 cores). See docs/fast_firing.md."};
+  app.add_option("scenario", opt.scenario_file, "scenario file (TOML); keys and defaults: docs/fast_firing.md");
+  app.add_option("--out,-o", opt.out_dir, "output folder (default: fire-out)");
+  app.add_option("--set,-s", opt.sets, "override a scenario key, e.g. --set furnace.hold_temperature=1523.15 (repeatable)")
+      ->take_all();
+  app.add_option("--backend", opt.backend, "openmp or cuda (cuda only in a CUDA build)");
+  app.add_option("--threads,-j", opt.threads, "OpenMP threads (0: OMP_NUM_THREADS or all cores)");
+  app.add_option("--resume", opt.resume_dir, "continue the run in this output folder from its checkpoint");
+  app.add_flag("--dry-run", opt.dry_run, "print the resolved scenario and the derived numbers, then exit");
+  app.add_flag("--quiet,-q", opt.quiet, "no progress on stderr");
+  app.set_version_flag("--version", std::string("tms-fire ") + fire::version);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : fire::exit_usage;
+  }
+  return fire::run(opt);
+}

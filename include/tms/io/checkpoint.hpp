@@ -1,0 +1,166 @@
+// tms/io/checkpoint.hpp: a binary file holding a tms::Checkpoint<State> (particles, clock, contact
+// states) and an optional caller blob (an application's own counters), so that a run resumes
+// bit-identically: every double is stored as its bytes. Host only; written atomically.
+//
+// Layout (little-endian host assumed, checked by a marker):
+//   "TMSCKPT\0"  u32 version  u32 0x01020304  u64 sizeof(ContactRecord<State>)  u64 n_particles
+//   u64 n_contacts  u64 steps  f64 time  u64 signature length  u64 blob length
+//   signature bytes, particle arrays (position, radius, velocity, angular velocity, temperature,
+//   material, flags), contact records, blob, u64 FNV-1a hash of everything before it.
+// The signature is a caller string (e.g. the law's name and the scenario) that read_checkpoint checks.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "tms/core/particles.hpp"
+#include "tms/core/simulation.hpp"
+#include "tms/io/atomic_file.hpp"
+
+namespace tms {
+
+inline constexpr std::uint32_t checkpoint_version = 1;
+
+namespace detail {
+inline std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (std::size_t i = 0; i < n; ++i) {
+    h ^= static_cast<unsigned char>(data[i]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+template <class T>
+void put(std::string& out, const T& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  out.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <class T>
+void put_vector(std::string& out, const std::vector<T>& v) {
+  static_assert(std::is_trivially_copyable_v<T>);
+  if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+struct CheckpointReader {
+  const std::string& data;
+  std::size_t pos;
+  const std::string& file;
+  void need(std::size_t bytes) const {
+    if (data.size() - pos < bytes)
+      throw std::runtime_error(file + ": checkpoint is truncated (" + std::to_string(data.size()) + " bytes)");
+  }
+  template <class T>
+  T get() {
+    need(sizeof(T));
+    T v;
+    std::memcpy(&v, data.data() + pos, sizeof(T));
+    pos += sizeof(T);
+    return v;
+  }
+  template <class T>
+  void get_vector(std::vector<T>& v, std::size_t n) {
+    if (n > (data.size() - pos) / sizeof(T)) need(n * sizeof(T));
+    v.resize(n);
+    if (n) std::memcpy(v.data(), data.data() + pos, n * sizeof(T));
+    pos += n * sizeof(T);
+  }
+};
+}  // namespace detail
+
+template <class State>
+std::string checkpoint_bytes(const Checkpoint<State>& cp, const std::string& signature = {}, const std::string& blob = {}) {
+  using Record = ContactRecord<State>;
+  static_assert(std::is_trivially_copyable_v<Record>, "contact records must be trivially copyable");
+  ParticleSet p = cp.particles;
+  p.complete();
+  const std::uint64_t n = p.size();
+  std::string out("TMSCKPT\0", 8);
+  detail::put(out, checkpoint_version);
+  detail::put(out, std::uint32_t{0x01020304});
+  detail::put(out, std::uint64_t{sizeof(Record)});
+  detail::put(out, n);
+  detail::put(out, std::uint64_t{cp.contacts.size()});
+  detail::put(out, std::uint64_t{cp.steps});
+  detail::put(out, cp.time);
+  detail::put(out, std::uint64_t{signature.size()});
+  detail::put(out, std::uint64_t{blob.size()});
+  out += signature;
+  detail::put_vector(out, p.position);
+  detail::put_vector(out, p.radius);
+  detail::put_vector(out, p.velocity);
+  detail::put_vector(out, p.angular_velocity);
+  detail::put_vector(out, p.temperature);
+  detail::put_vector(out, p.material);
+  detail::put_vector(out, p.flags);
+  detail::put_vector(out, cp.contacts);
+  out += blob;
+  detail::put(out, detail::fnv1a(out.data(), out.size()));
+  return out;
+}
+
+template <class State>
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint<State>& cp, const std::string& signature = {},
+                      const std::string& blob = {}) {
+  write_file_atomic(path, checkpoint_bytes(cp, signature, blob));
+}
+
+// Reads a checkpoint; throws std::runtime_error naming the file and what is wrong (not a checkpoint,
+// other version, other contact law, other signature, truncated, corrupted). `blob` receives the
+// caller's bytes if given.
+template <class State>
+Checkpoint<State> read_checkpoint(const std::filesystem::path& path, const std::string& expected_signature = {},
+                                  std::string* blob = nullptr) {
+  using Record = ContactRecord<State>;
+  const std::string file = path.string();
+  const std::string data = read_file(path);
+  if (data.size() < 8 + 8 || std::memcmp(data.data(), "TMSCKPT\0", 8) != 0)
+    throw std::runtime_error(file + ": not a tms checkpoint");
+  if (data.size() < 16 + 8) throw std::runtime_error(file + ": checkpoint is truncated");
+  std::uint64_t stored;
+  std::memcpy(&stored, data.data() + data.size() - 8, 8);
+  detail::CheckpointReader r{data, 8, file};
+  const auto version = r.get<std::uint32_t>();
+  if (version != checkpoint_version)
+    throw std::runtime_error(file + ": checkpoint version " + std::to_string(version) + ", this program reads version " +
+                             std::to_string(checkpoint_version));
+  if (r.get<std::uint32_t>() != 0x01020304u) throw std::runtime_error(file + ": checkpoint from a machine of other byte order");
+  if (detail::fnv1a(data.data(), data.size() - 8) != stored)
+    throw std::runtime_error(file + ": checkpoint is corrupted or truncated (checksum mismatch)");
+  const auto record_size = r.get<std::uint64_t>();
+  if (record_size != sizeof(Record))
+    throw std::runtime_error(file + ": checkpoint holds contact records of " + std::to_string(record_size) +
+                             " bytes, this program's contact law uses " + std::to_string(sizeof(Record)) +
+                             " (written with another contact law or build)");
+  const auto n = r.get<std::uint64_t>(), nc = r.get<std::uint64_t>();
+  Checkpoint<State> cp;
+  cp.steps = static_cast<std::size_t>(r.get<std::uint64_t>());
+  cp.time = r.get<double>();
+  const auto sig_len = r.get<std::uint64_t>(), blob_len = r.get<std::uint64_t>();
+  r.need(sig_len);
+  const std::string signature = data.substr(r.pos, sig_len);
+  r.pos += sig_len;
+  if (!expected_signature.empty() && signature != expected_signature)
+    throw std::runtime_error(file + ": checkpoint was written by another run (signature '" + signature.substr(0, 80) +
+                             "', expected '" + expected_signature.substr(0, 80) + "')");
+  ParticleSet& p = cp.particles;
+  r.get_vector(p.position, n);
+  r.get_vector(p.radius, n);
+  r.get_vector(p.velocity, n);
+  r.get_vector(p.angular_velocity, n);
+  r.get_vector(p.temperature, n);
+  r.get_vector(p.material, n);
+  r.get_vector(p.flags, n);
+  r.get_vector(cp.contacts, nc);
+  r.need(blob_len);
+  if (blob) *blob = data.substr(r.pos, blob_len);
+  r.pos += blob_len;
+  if (r.pos + 8 != data.size()) throw std::runtime_error(file + ": checkpoint has unexpected trailing bytes");
+  return cp;
+}
+
+}  // namespace tms

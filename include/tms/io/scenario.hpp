@@ -1,0 +1,566 @@
+// tms/io/scenario.hpp: a firing scenario (what tms-fire runs) as SI numbers, read from TOML (toml++),
+// checked, overridden by `--set section.key=value` and written back as scenario.resolved.toml. Host only.
+//
+// Defaults are MODEL.md's (the paper's 22 um cylinder of 1.16 million particles fired at 1350 °C).
+// Every key is declared once, in visit_fields(): its section, name, unit, allowed range and doc line.
+// Reading, --set, writing and the documentation table all walk that one list, so they cannot
+// disagree. Errors are ScenarioError, whose message names the file, the key, the value and the range;
+// an unknown key names the nearest valid one (edit distance).
+#pragma once
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include <toml++/toml.h>
+
+namespace tms {
+
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Scenario {
+  struct Sample {
+    std::string source = "generate";  // "generate" (force-biased packing) or "file" (particle CSV)
+    std::string file;                 // particle CSV (source = "file"), relative to the scenario file
+    double diameter = 22e-6;          // cylinder diameter [m] (MODEL.md 6)
+    double height = 22e-6;            // cylinder height [m]
+    double particle_radius = 1e-7;    // R0, radius before the scaling [m]
+    double radius_scale = 1.015;      // every radius times this after packing
+    double packing_fraction = 0.62;   // target solid fraction of the packing
+    double relax_overlap = 0.0;       // packing stops below this largest overlap / diameter (0: generator default)
+    std::int64_t seed = 1;            // packing seed
+    std::string outer_layer = "paper";  // "paper" (N_outer = A/(pi R0^2)) or "shell" (one diameter)
+    std::int64_t defect_count = 0;    // artificial pores (mesopores)
+    double defect_radius_min = 1e-6;  // pore radius range [m]
+    double defect_radius_max = 1e-6;
+    std::int64_t defect_seed = 7;
+  } sample;
+  struct Material {
+    double density = 3950.0;          // rho [kg/m^3]
+    double youngs_modulus = 3.8e11;   // E [Pa]
+    double poisson_ratio = 0.23;      // nu
+    std::string properties = "alumina";  // "alumina" (eqs. 1, 2) or "constant"
+    double heat_capacity = 767.0;     // c_p for properties = "constant" [J/(kg K)]
+    double conductivity = 32.9;       // kappa for properties = "constant" [W/(m K)]
+  } material;
+  struct Contact {
+    double restitution = 0.1;         // e
+    double friction = 0.5;            // mu (< 0: no Coulomb limit)
+  } contact;
+  struct Sintering {
+    double minimum_temperature = 1373.15;  // T_min [K]
+    double max_neck_ratio = 0.8;           // stop criterion r_c/R -> delta_max
+    double alpha = 4.5, beta = 4.0;
+    double surface_energy = 1.1;           // gamma_s [J/m^2]
+    double slip_viscosity = 0.01;          // eta
+    double atomic_volume = 8.47e-30;       // Omega [m^3]
+    double boundary_diffusivity = 1.3e-8;  // delta_b D_0b [m^3/s]
+    double activation_energy = 4.75e5;     // Q_b [J/mol]
+  } sintering;
+  struct HeatSection {
+    double emissivity = 0.8;
+    double stefan_boltzmann = 5.670374419e-8;
+    double convection_coefficient = 5.0;   // h_c [W/(m^2 K)]
+    double resistivity_minimum = 0.18;     // f*
+    double lambda_min = 0.03, lambda_max = 0.05;
+    double normalising_length_factor = 1.0;  // L = factor * R (1: paper, 2: MUSEN)
+  } heat;
+  struct Scaling {
+    double mass_scale = 1.8e19;             // S_m
+    double experimental_diameter = 0.02;    // d_exp [m]
+    double area_scaling = 0.0;              // S_a (0: d_num / d_exp)
+    double length_scaling = 0.0;            // S_l (0: (d_num / d_exp)^2)
+  } scaling;
+  struct Furnace {
+    double initial_temperature = 298.15;    // T_0, furnace and particles at t = 0 [K]
+    double hold_temperature = 1623.15;      // T_hold [K]
+    double heating_rate = 0.0;              // [K/s]; 0: instantaneous
+    double hold_time = 1200.0;              // [s] after reaching T_hold
+  } furnace;
+  struct Time {
+    double time_step = 1e-3;                // dt [s]
+    double end_time = 0.0;                  // [s]; 0: ramp + hold_time
+    double skin = 0.0;                      // Verlet skin [m]; 0: automatic
+  } time;
+  struct Output {
+    double series_interval = 1.0;           // series.csv row every [s] of furnace time
+    std::vector<double> profile_times{60, 120, 240, 350, 540, 1200};  // profiles.csv at these times [s] (and the end)
+    double vtu_interval = 30.0;             // .vtu snapshot every [s]; 0: start and end only
+    std::int64_t csv_interval = 0;          // particle CSV every N steps; 0: none
+    double checkpoint_interval = 60.0;      // checkpoint every [s] of furnace time; 0: only at the end
+    std::int64_t probe_count = 9;           // probe spheres along the diameter
+    std::int64_t histogram_bins = 20;       // neck-size histogram bins over r_c/R in [0, 1]
+    bool plots = true;                      // run scripts/plot_fire.py at the end if python3 + matplotlib exist
+  } output;
+
+  // Derived values.
+  double ramp_time() const {
+    return furnace.heating_rate > 0 ? std::max(0.0, furnace.hold_temperature - furnace.initial_temperature) / furnace.heating_rate : 0.0;
+  }
+  double total_time() const { return time.end_time > 0 ? time.end_time : ramp_time() + furnace.hold_time; }
+  double area_scaling() const {
+    return scaling.area_scaling > 0 ? scaling.area_scaling : sample.diameter / scaling.experimental_diameter;
+  }
+  double length_scaling() const {
+    const double r = sample.diameter / scaling.experimental_diameter;
+    return scaling.length_scaling > 0 ? scaling.length_scaling : r * r;
+  }
+};
+
+namespace detail {
+
+using ScenarioRef = std::variant<double*, std::int64_t*, bool*, std::string*, std::vector<double>*>;
+
+struct ScenarioField {
+  const char* section;
+  const char* key;
+  ScenarioRef ref;
+  const char* unit;
+  double min = -HUGE_VAL, max = HUGE_VAL;  // numbers (vector elements too)
+  bool min_open = false, max_open = false;  // exclusive bounds
+  const char* choices = nullptr;           // strings: "a|b"
+  const char* doc = "";
+};
+
+inline std::string format_number(double v) {
+  char buf[64];
+  auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round-trip form
+  std::string s(buf, r.ptr);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // TOML float, not integer
+  return s;
+}
+
+inline std::size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+inline std::string range_text(const ScenarioField& f) {
+  if (f.choices) {
+    std::string c = f.choices, out;
+    std::size_t p = 0;
+    while (true) {
+      const std::size_t q = c.find('|', p);
+      out += "\"" + c.substr(p, q == std::string::npos ? std::string::npos : q - p) + "\"";
+      if (q == std::string::npos) break;
+      out += " or ";
+      p = q + 1;
+    }
+    return "one of " + out;
+  }
+  if (std::holds_alternative<bool*>(f.ref)) return "true or false";
+  if (std::holds_alternative<std::string*>(f.ref)) return "a string";
+  std::string out;
+  const bool lo = std::isfinite(f.min), hi = std::isfinite(f.max);
+  const bool integer = std::holds_alternative<std::int64_t*>(f.ref);
+  auto format_bound = [&](double v) {
+    if (!integer) return format_number(v);
+    char b[32];
+    std::snprintf(b, sizeof b, "%.0f", v);
+    return std::string(b);
+  };
+  if (lo && hi)
+    out = std::string(f.min_open ? "(" : "[") + format_bound(f.min) + ", " + format_bound(f.max) + (f.max_open ? ")" : "]");
+  else if (lo)
+    out = std::string(f.min_open ? "> " : ">= ") + format_bound(f.min);
+  else if (hi)
+    out = std::string(f.max_open ? "< " : "<= ") + format_bound(f.max);
+  else
+    out = "any finite number";
+  if (std::holds_alternative<std::vector<double>*>(f.ref)) out = "a list of numbers, each " + out;
+  if (std::holds_alternative<std::int64_t*>(f.ref)) out = "an integer " + out;
+  if (*f.unit) out += std::string(" ") + f.unit;
+  return out;
+}
+
+}  // namespace detail
+
+// Calls f(const detail::ScenarioField&) for every key, in file order.
+template <class F>
+void visit_fields(Scenario& s, F&& f) {
+  using detail::ScenarioField;
+  const double inf = HUGE_VAL;
+  auto num = [&](const char* sec, const char* key, auto* ref, const char* unit, double lo, double hi, bool lo_open,
+                 bool hi_open, const char* doc) {
+    ScenarioField x{sec, key, ref, unit, lo, hi, lo_open, hi_open, nullptr, doc};
+    f(static_cast<const ScenarioField&>(x));
+  };
+  auto str = [&](const char* sec, const char* key, std::string* ref, const char* choices, const char* doc) {
+    ScenarioField x{sec, key, ref, "", -inf, inf, false, false, choices, doc};
+    f(static_cast<const ScenarioField&>(x));
+  };
+  auto& a = s.sample;
+  str("sample", "source", &a.source, "generate|file", "generate a force-biased packing, or read a particle CSV");
+  str("sample", "file", &a.file, nullptr, "particle CSV (x,y,z,radius[,...]) when source = \"file\"; relative to the scenario file");
+  num("sample", "diameter", &a.diameter, "m", 0, inf, true, false, "cylinder diameter d_num");
+  num("sample", "height", &a.height, "m", 0, inf, true, false, "cylinder height");
+  num("sample", "particle_radius", &a.particle_radius, "m", 0, inf, true, false, "particle radius R0 before the radius scaling");
+  num("sample", "radius_scale", &a.radius_scale, "", 1, 1.2, false, false, "every radius times this after packing (initial connectivity)");
+  num("sample", "packing_fraction", &a.packing_fraction, "", 0.05, 0.74, false, false, "target solid fraction of the packing");
+  num("sample", "relax_overlap", &a.relax_overlap, "", 0, 0.1, false, false, "packing relaxes until the largest overlap / diameter is below this (0: generator default)");
+  num("sample", "seed", &a.seed, "", 0, 9.2e18, false, false, "packing seed");
+  str("sample", "outer_layer", &a.outer_layer, "paper|shell", "outer-layer rule: paper (N_outer = A/(pi R0^2)) or shell (centres within one diameter of the surface)");
+  num("sample", "defect_count", &a.defect_count, "", 0, 1e6, false, false, "number of artificial pores");
+  num("sample", "defect_radius_min", &a.defect_radius_min, "m", 0, inf, true, false, "smallest pore radius");
+  num("sample", "defect_radius_max", &a.defect_radius_max, "m", 0, inf, true, false, "largest pore radius");
+  num("sample", "defect_seed", &a.defect_seed, "", 0, 9.2e18, false, false, "seed of the pore positions");
+  auto& m = s.material;
+  num("material", "density", &m.density, "kg/m^3", 0, inf, true, false, "true density rho (thermal mass)");
+  num("material", "youngs_modulus", &m.youngs_modulus, "Pa", 0, inf, true, false, "Young's modulus E");
+  num("material", "poisson_ratio", &m.poisson_ratio, "", -1, 0.5, true, true, "Poisson's ratio nu");
+  str("material", "properties", &m.properties, "alumina|constant", "c_p(T), kappa(T): alumina correlations (1, 2) or constants");
+  num("material", "heat_capacity", &m.heat_capacity, "J/(kg K)", 0, inf, true, false, "c_p when properties = \"constant\"");
+  num("material", "conductivity", &m.conductivity, "W/(m K)", 0, inf, true, false, "kappa when properties = \"constant\"");
+  auto& c = s.contact;
+  num("contact", "restitution", &c.restitution, "", 0, 1, true, false, "coefficient of restitution e (Hertz-Mindlin)");
+  num("contact", "friction", &c.friction, "", -1, 10, false, false, "Coulomb friction mu (< 0: no limit)");
+  auto& g = s.sintering;
+  num("sintering", "minimum_temperature", &g.minimum_temperature, "K", 0, inf, true, false, "T_min: sintering from this contact temperature on (eq. 12)");
+  num("sintering", "max_neck_ratio", &g.max_neck_ratio, "", 0, 2, true, true, "stop criterion r_c/R, gives delta_max");
+  num("sintering", "alpha", &g.alpha, "", 0, inf, true, false, "alpha (eq. 21)");
+  num("sintering", "beta", &g.beta, "", 0, inf, true, false, "beta (eq. 21)");
+  num("sintering", "surface_energy", &g.surface_energy, "J/m^2", 0, inf, false, false, "gamma_s");
+  num("sintering", "slip_viscosity", &g.slip_viscosity, "", 0, inf, false, false, "eta (eq. 22)");
+  num("sintering", "atomic_volume", &g.atomic_volume, "m^3", 0, inf, true, false, "Omega (eq. 19)");
+  num("sintering", "boundary_diffusivity", &g.boundary_diffusivity, "m^3/s", 0, inf, true, false, "delta_b D_0b (eq. 19)");
+  num("sintering", "activation_energy", &g.activation_energy, "J/mol", 0, inf, false, false, "Q_b (eq. 19)");
+  auto& h = s.heat;
+  num("heat", "emissivity", &h.emissivity, "", 0, 1, false, false, "eps (eq. 3)");
+  num("heat", "stefan_boltzmann", &h.stefan_boltzmann, "W/(m^2 K^4)", 0, inf, false, false, "sigma (SI; the 2022 MUSEN bug is 1000x)");
+  num("heat", "convection_coefficient", &h.convection_coefficient, "W/(m^2 K)", 0, inf, false, false, "h_c (eq. 5)");
+  num("heat", "resistivity_minimum", &h.resistivity_minimum, "", 0, 1, true, false, "f* of green necks (eq. 8)");
+  num("heat", "lambda_min", &h.lambda_min, "", 0, inf, false, false, "delta/L below which f_res = f*");
+  num("heat", "lambda_max", &h.lambda_max, "", 0, inf, false, false, "delta/L above which f_res = 1");
+  num("heat", "normalising_length_factor", &h.normalising_length_factor, "", 0, inf, true, false, "L = factor * R (1: paper, 2: MUSEN)");
+  auto& k = s.scaling;
+  num("scaling", "mass_scale", &k.mass_scale, "", 0, inf, true, false, "S_m, mechanical mass scaling");
+  num("scaling", "experimental_diameter", &k.experimental_diameter, "m", 0, inf, true, false, "d_exp, the experimental sample the numerical one stands for");
+  num("scaling", "area_scaling", &k.area_scaling, "", 0, inf, false, false, "S_a (0: d_num / d_exp)");
+  num("scaling", "length_scaling", &k.length_scaling, "", 0, inf, false, false, "S_l (0: (d_num / d_exp)^2)");
+  auto& u = s.furnace;
+  num("furnace", "initial_temperature", &u.initial_temperature, "K", 0, inf, true, false, "T_0 of furnace and particles");
+  num("furnace", "hold_temperature", &u.hold_temperature, "K", 0, inf, true, false, "T_hold");
+  num("furnace", "heating_rate", &u.heating_rate, "K/s", 0, inf, false, false, "heating rate (0: instantaneous)");
+  num("furnace", "hold_time", &u.hold_time, "s", 0, inf, false, false, "time at T_hold");
+  auto& t = s.time;
+  num("time", "time_step", &t.time_step, "s", 0, 1, true, false, "dt");
+  num("time", "end_time", &t.end_time, "s", 0, inf, false, false, "simulated furnace time (0: ramp + hold_time)");
+  num("time", "skin", &t.skin, "m", 0, inf, false, false, "Verlet skin (0: a quarter of the largest radius)");
+  auto& o = s.output;
+  num("output", "series_interval", &o.series_interval, "s", 0, inf, true, false, "series.csv row interval");
+  num("output", "profile_times", &o.profile_times, "s", 0, inf, false, false, "profiles.csv times (the end is always added)");
+  num("output", "vtu_interval", &o.vtu_interval, "s", 0, inf, false, false, "ParaView snapshot interval (0: start and end)");
+  num("output", "csv_interval", &o.csv_interval, "steps", 0, 9.2e18, false, false, "particle CSV snapshot every N steps (0: none)");
+  num("output", "checkpoint_interval", &o.checkpoint_interval, "s", 0, inf, false, false, "checkpoint interval (0: at the end only)");
+  num("output", "probe_count", &o.probe_count, "", 1, 1000, false, false, "probe spheres along the mid-height diameter");
+  num("output", "histogram_bins", &o.histogram_bins, "", 1, 10000, false, false, "bins of the neck-size histogram over r_c/R in [0, 1]");
+  ScenarioField plots{"output", "plots", &o.plots, "", -inf, inf, false, false, nullptr, "make PNG plots at the end (python3 + matplotlib)"};
+  f(static_cast<const ScenarioField&>(plots));
+}
+
+inline std::vector<std::string> scenario_sections() {
+  return {"sample", "material", "contact", "sintering", "heat", "scaling", "furnace", "time", "output"};
+}
+
+namespace detail {
+
+[[noreturn]] inline void scenario_fail(const std::string& where, const std::string& what) {
+  throw ScenarioError(where + ": " + what);
+}
+
+inline std::string nearest_key(Scenario& s, std::string_view section, std::string_view key) {
+  const std::string full = std::string(section) + "." + std::string(key);
+  std::string best;
+  std::size_t best_d = std::numeric_limits<std::size_t>::max();
+  visit_fields(s, [&](const ScenarioField& f) {
+    const std::string cand = std::string(f.section) + "." + f.key;
+    std::size_t d = edit_distance(full, cand);
+    if (section == f.section) d = std::min(d, edit_distance(key, f.key));
+    if (d < best_d) best_d = d, best = cand;
+  });
+  return best;
+}
+
+// Checks a number against the field's range; `where` names the file or --set.
+inline void check_range(const std::string& where, const ScenarioField& f, double v, const std::string& shown) {
+  const bool ok = std::isfinite(v) && (f.min_open ? v > f.min : v >= f.min) && (f.max_open ? v < f.max : v <= f.max);
+  if (!ok)
+    scenario_fail(where, std::string("[") + f.section + "] " + f.key + " = " + shown + " is out of range; allowed: " +
+                             range_text(f));
+}
+
+inline void assign_node(const std::string& where, const ScenarioField& f, const toml::node& n) {
+  const std::string name = std::string("[") + f.section + "] " + f.key;
+  auto wrong_type = [&](const char* want) {
+    std::ostringstream s;
+    n.visit([&](auto&& x) { s << x; });
+    scenario_fail(where, name + " = " + s.str() + " has the wrong type; expected " + want + " (" + range_text(f) + ")");
+  };
+  std::visit(
+      [&](auto* ref) {
+        using T = std::remove_pointer_t<decltype(ref)>;
+        if constexpr (std::is_same_v<T, double>) {
+          double v;
+          if (auto d = n.as_floating_point()) v = d->get();
+          else if (auto i = n.as_integer()) v = static_cast<double>(i->get());
+          else wrong_type("a number");
+          check_range(where, f, v, format_number(v));
+          *ref = v;
+        } else if constexpr (std::is_same_v<T, std::int64_t>) {
+          std::int64_t v = 0;
+          if (auto i = n.as_integer()) v = i->get();
+          else if (auto d = n.as_floating_point(); d && std::isfinite(d->get()) && d->get() == std::floor(d->get()) &&
+                                                 std::abs(d->get()) < 9e18)
+            v = static_cast<std::int64_t>(d->get());
+          else wrong_type("an integer");
+          check_range(where, f, static_cast<double>(v), std::to_string(v));
+          *ref = v;
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (auto b = n.as_boolean()) *ref = b->get();
+          else wrong_type("true or false");
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          auto str = n.as_string();
+          if (!str) wrong_type("a string in quotes");
+          const std::string v = str->get();
+          if (f.choices) {
+            const std::string c = std::string("|") + f.choices + "|";
+            if (v.empty() || c.find("|" + v + "|") == std::string::npos)
+              scenario_fail(where, name + " = \"" + v + "\" is not allowed; allowed: " + range_text(f));
+          }
+          *ref = v;
+        } else {
+          std::vector<double> out;
+          if (auto arr = n.as_array()) {
+            for (const auto& e : *arr) {
+              double v;
+              if (auto d = e.as_floating_point()) v = d->get();
+              else if (auto i = e.as_integer()) v = static_cast<double>(i->get());
+              else wrong_type("a list of numbers");
+              check_range(where, f, v, format_number(v));
+              out.push_back(v);
+            }
+          } else if (auto d = n.as_floating_point()) {
+            check_range(where, f, d->get(), format_number(d->get()));
+            out.push_back(d->get());
+          } else if (auto i = n.as_integer()) {
+            out.push_back(static_cast<double>(i->get()));
+            check_range(where, f, out.back(), format_number(out.back()));
+          } else {
+            wrong_type("a list of numbers, e.g. [60, 120]");
+          }
+          *ref = out;
+        }
+      },
+      f.ref);
+}
+
+inline std::string line_of(const toml::node& n) {
+  const auto& src = n.source();
+  std::string out;  // built by appending (g++ 12 warns falsely on ":" + std::to_string)
+  if (src.begin.line) out.append(1, ':').append(std::to_string(src.begin.line));
+  return out;
+}
+
+}  // namespace detail
+
+// Applies the keys of a parsed TOML table to `s`; `where` (a file name) prefixes every message.
+inline void apply_scenario_table(Scenario& s, const toml::table& root, const std::string& where) {
+  const auto sections = scenario_sections();
+  for (auto&& [sec_key, sec_node] : root) {
+    const std::string sec(sec_key.str());
+    const std::string at = where + detail::line_of(sec_node);
+    if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
+      std::string best;
+      std::size_t bd = std::numeric_limits<std::size_t>::max();
+      for (const auto& c : sections)
+        if (const std::size_t d = detail::edit_distance(sec, c); d < bd) bd = d, best = c;
+      if (!sec_node.is_table())
+        detail::scenario_fail(at, "unknown top-level key '" + sec + "'; every key belongs to a section such as [" + best +
+                                      "] (sections: sample, material, contact, sintering, heat, scaling, furnace, time, output)");
+      detail::scenario_fail(at, "unknown section [" + sec + "]; did you mean [" + best + "]?");
+    }
+    const toml::table* tbl = sec_node.as_table();
+    if (!tbl) detail::scenario_fail(at, "'" + sec + "' must be a section [" + sec + "], not a value");
+    for (auto&& [key_k, node] : *tbl) {
+      const std::string key(key_k.str());
+      const std::string kat = where + detail::line_of(node);
+      bool found = false;
+      visit_fields(s, [&](const detail::ScenarioField& f) {
+        if (found || sec != f.section || key != f.key) return;
+        found = true;
+        detail::assign_node(kat, f, node);
+      });
+      if (!found)
+        detail::scenario_fail(kat, "unknown key '" + key + "' in [" + sec + "]; did you mean " +
+                                       detail::nearest_key(s, sec, key) + "?");
+    }
+  }
+}
+
+// Cross-key consistency (each message names the keys involved).
+inline void validate_scenario(const Scenario& sc, const std::string& where) {
+  auto fail = [&](const std::string& what) { detail::scenario_fail(where, what); };
+  const auto& a = sc.sample;
+  using detail::format_number;
+  if (a.source == "file" && a.file.empty())
+    fail("[sample] source = \"file\" needs [sample] file = \"particles.csv\"");
+  if (a.source == "generate") {
+    if (a.diameter < 4 * a.particle_radius || a.height < 4 * a.particle_radius)
+      fail("[sample] diameter = " + format_number(a.diameter) + " m and height = " + format_number(a.height) +
+           " m must each be at least 4 particle radii (particle_radius = " + format_number(a.particle_radius) + " m)");
+    const double n = a.packing_fraction * 0.25 * a.diameter * a.diameter * a.height / (4.0 / 3.0 * a.particle_radius * a.particle_radius * a.particle_radius);
+    if (n > 5e7)
+      fail("[sample] diameter, height and particle_radius give about " + format_number(std::round(n)) +
+           " particles; allowed: at most 5e7");
+  }
+  if (a.defect_radius_min > a.defect_radius_max)
+    fail("[sample] defect_radius_min = " + format_number(a.defect_radius_min) + " m must not exceed defect_radius_max = " +
+         format_number(a.defect_radius_max) + " m");
+  if (sc.heat.lambda_max < sc.heat.lambda_min)
+    fail("[heat] lambda_max = " + format_number(sc.heat.lambda_max) + " must be >= lambda_min = " + format_number(sc.heat.lambda_min));
+  if (sc.furnace.heating_rate > 0 && sc.furnace.hold_temperature <= sc.furnace.initial_temperature)
+    fail("[furnace] hold_temperature = " + format_number(sc.furnace.hold_temperature) +
+         " K must be above initial_temperature = " + format_number(sc.furnace.initial_temperature) + " K for a ramp");
+  if (!(sc.total_time() > 0))
+    fail("the run is empty: [furnace] hold_time and [time] end_time are both 0; set one of them > 0 s");
+  if (sc.total_time() / sc.time.time_step > 1e10)
+    fail("[time] end_time / time_step = " + format_number(sc.total_time() / sc.time.time_step) + " steps; allowed: at most 1e10");
+  if (sc.output.series_interval < sc.time.time_step)
+    fail("[output] series_interval = " + format_number(sc.output.series_interval) + " s must be >= [time] time_step = " +
+         format_number(sc.time.time_step) + " s");
+}
+
+// Reads a scenario file over the defaults (MODEL.md) and checks it.
+inline Scenario read_scenario(const std::filesystem::path& path, Scenario base = {}) {
+  const std::string where = path.string();
+  if (!std::filesystem::exists(path)) throw ScenarioError(where + ": no such file");
+  toml::table root;
+  try {
+    root = toml::parse_file(path.string());
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(where + ":" + std::to_string(e.source().begin.line) + ":" +
+                        std::to_string(e.source().begin.column) + ": TOML syntax error: " + std::string(e.description()));
+  }
+  apply_scenario_table(base, root, where);
+  if (base.sample.source == "file" && !base.sample.file.empty() && std::filesystem::path(base.sample.file).is_relative())
+    base.sample.file = (path.parent_path() / base.sample.file).lexically_normal().string();
+  validate_scenario(base, where);
+  return base;
+}
+
+// Applies one "section.key=value" override; the value is TOML (a bare word is taken as a string).
+inline void apply_override(Scenario& s, std::string_view assignment) {
+  const std::string where = "--set " + std::string(assignment);
+  const std::size_t eq = assignment.find('=');
+  const std::size_t dot = assignment.find('.');
+  if (eq == std::string_view::npos || dot == std::string_view::npos || dot > eq)
+    throw ScenarioError(where + ": expected section.key=value, e.g. --set furnace.hold_temperature=1523.15");
+  auto trim = [](std::string_view v) {
+    while (!v.empty() && (v.front() == ' ' || v.front() == '\t')) v.remove_prefix(1);
+    while (!v.empty() && (v.back() == ' ' || v.back() == '\t')) v.remove_suffix(1);
+    return std::string(v);
+  };
+  const std::string sec = trim(assignment.substr(0, dot)), key = trim(assignment.substr(dot + 1, eq - dot - 1));
+  const std::string value = trim(assignment.substr(eq + 1));
+  toml::table t;
+  try {
+    t = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    t = toml::table{};
+    t.insert("v", value);  // a bare word: a string
+  }
+  toml::table sect;
+  sect.insert(key, *t.get("v"));
+  toml::table root;
+  root.insert(sec, sect);
+  apply_scenario_table(s, root, where);
+}
+
+// The scenario as TOML, every key, with unit and doc comments: rereading it gives the same scenario.
+inline std::string scenario_to_toml(const Scenario& sc) {
+  Scenario s = sc;
+  std::ostringstream out;
+  out << "# tms-fire scenario, every key resolved (SI units). Rerun with: tms-fire scenario.resolved.toml\n";
+  std::string current;
+  visit_fields(s, [&](const detail::ScenarioField& f) {
+    if (current != f.section) {
+      out << "\n[" << f.section << "]\n";
+      current = f.section;
+    }
+    std::string value;
+    std::visit(
+        [&](auto* ref) {
+          using T = std::remove_pointer_t<decltype(ref)>;
+          if constexpr (std::is_same_v<T, double>) value = detail::format_number(*ref);
+          else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
+          else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
+          else if constexpr (std::is_same_v<T, std::string>) {
+            std::ostringstream q;
+            q << toml::value<std::string>(*ref);  // TOML quoting and escapes
+            value = q.str();
+          } else {
+            value = "[";
+            for (std::size_t i = 0; i < ref->size(); ++i) value += (i ? ", " : "") + detail::format_number((*ref)[i]);
+            value += "]";
+          }
+        },
+        f.ref);
+    std::string line = std::string(f.key) + " = " + value;
+    if (line.size() < 40) line.resize(40, ' ');
+    out << line << " # " << (*f.unit ? std::string("[") + f.unit + "] " : std::string()) << f.doc << "\n";
+  });
+  return out.str();
+}
+
+// A Markdown table of every key: section, key, default, unit, allowed, meaning (docs/fast_firing.md).
+inline std::string scenario_reference_table() {
+  Scenario s;
+  std::ostringstream out;
+  out << "| key | default | unit | allowed | meaning |\n|---|---|---|---|---|\n";
+  const std::string toml = scenario_to_toml(s);
+  visit_fields(s, [&](const detail::ScenarioField& f) {
+    std::string value;
+    std::visit(
+        [&](auto* ref) {
+          using T = std::remove_pointer_t<decltype(ref)>;
+          if constexpr (std::is_same_v<T, double>) value = detail::format_number(*ref);
+          else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
+          else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
+          else if constexpr (std::is_same_v<T, std::string>) value = "\"" + *ref + "\"";
+          else {
+            value = "[";
+            for (std::size_t i = 0; i < ref->size(); ++i) value += (i ? ", " : "") + detail::format_number((*ref)[i]);
+            value += "]";
+          }
+        },
+        f.ref);
+    std::string range = detail::range_text(f);
+    out << "| `" << f.section << "." << f.key << "` | `" << value << "` | " << f.unit << " | " << range << " | " << f.doc
+        << " |\n";
+  });
+  return out.str();
+}
+
+}  // namespace tms

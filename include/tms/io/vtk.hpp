@@ -1,0 +1,126 @@
+// tms/io/vtk.hpp: ParaView output. One VTK XML UnstructuredGrid (.vtu) per snapshot, particles as
+// vertex cells with point data, in plain ASCII (the simplest format every VTK reader accepts), plus a
+// .pvd collection listing the snapshots with their times. In ParaView: open the .pvd, apply a Glyph
+// filter (sphere, scale by "radius", factor 2) to see spheres. Host only; files written atomically.
+#pragma once
+
+#include <cstddef>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tms/core/particles.hpp"
+#include "tms/core/vec3.hpp"
+#include "tms/io/atomic_file.hpp"
+
+namespace tms {
+
+// Per-particle fields beyond what a ParticleSet holds (empty: not written).
+struct VtuFields {
+  std::vector<double> coordination;  // contacts with delta > 0
+  std::vector<double> neck_ratio;    // mean r_c/R of the particle's contacts
+  std::vector<std::pair<std::string, std::vector<double>>> extra;  // any further scalar fields
+};
+
+namespace detail {
+inline void vtu_scalars(std::string& out, const char* name, const char* type, std::size_t n,
+                        const auto& value) {
+  out += "        <DataArray type=\"";
+  out += type;
+  out += "\" Name=\"";
+  out += name;
+  out += "\" format=\"ascii\">\n";
+  char buf[64];
+  for (std::size_t i = 0; i < n; ++i) {
+    std::snprintf(buf, sizeof buf, i % 8 == 7 || i + 1 == n ? "%.9g\n" : "%.9g ", static_cast<double>(value(i)));
+    out += buf;
+  }
+  out += "        </DataArray>\n";
+}
+}  // namespace detail
+
+// The VTU text of one snapshot.
+inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
+  const std::size_t n = p.size();
+  auto need = [n](std::size_t size, const char* what) {
+    if (size != 0 && size != n)
+      throw std::invalid_argument(std::string("vtu: field ") + what + " has " + std::to_string(size) +
+                                  " values for " + std::to_string(n) + " particles");
+  };
+  need(p.radius.size(), "radius");
+  need(f.coordination.size(), "coordination");
+  need(f.neck_ratio.size(), "neck_ratio");
+  std::string out;
+  out.reserve(n * 160 + 1024);
+  out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+  out += "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" +
+         std::to_string(n) + "\">\n";
+  out += "      <PointData Scalars=\"temperature\">\n";
+  if (p.temperature.size() == n) detail::vtu_scalars(out, "temperature", "Float64", n, [&](std::size_t i) { return p.temperature[i]; });
+  if (p.radius.size() == n) detail::vtu_scalars(out, "radius", "Float64", n, [&](std::size_t i) { return p.radius[i]; });
+  if (f.coordination.size() == n)
+    detail::vtu_scalars(out, "coordination", "Float64", n, [&](std::size_t i) { return f.coordination[i]; });
+  if (f.neck_ratio.size() == n)
+    detail::vtu_scalars(out, "neck_ratio", "Float64", n, [&](std::size_t i) { return f.neck_ratio[i]; });
+  if (p.flags.size() == n) {
+    detail::vtu_scalars(out, "outer", "Int32", n, [&](std::size_t i) { return (p.flags[i] & flag::outer) ? 1 : 0; });
+    detail::vtu_scalars(out, "defect", "Int32", n, [&](std::size_t i) { return (p.flags[i] & flag::defect) ? 1 : 0; });
+  }
+  for (const auto& [name, values] : f.extra) {
+    need(values.size(), name.c_str());
+    if (values.size() == n) detail::vtu_scalars(out, name.c_str(), "Float64", n, [&](std::size_t i) { return values[i]; });
+  }
+  if (p.velocity.size() == n) {
+    out += "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+    char buf[96];
+    for (std::size_t i = 0; i < n; ++i) {
+      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", p.velocity[i].x, p.velocity[i].y, p.velocity[i].z);
+      out += buf;
+    }
+    out += "        </DataArray>\n";
+  }
+  out += "      </PointData>\n      <Points>\n";
+  out += "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  {
+    char buf[96];
+    for (std::size_t i = 0; i < n; ++i) {
+      std::snprintf(buf, sizeof buf, "%.12g %.12g %.12g\n", p.position[i].x, p.position[i].y, p.position[i].z);
+      out += buf;
+    }
+  }
+  out += "        </DataArray>\n      </Points>\n      <Cells>\n";
+  detail::vtu_scalars(out, "connectivity", "Int64", n, [](std::size_t i) { return static_cast<double>(i); });
+  detail::vtu_scalars(out, "offsets", "Int64", n, [](std::size_t i) { return static_cast<double>(i + 1); });
+  detail::vtu_scalars(out, "types", "UInt8", n, [](std::size_t) { return 1.0; });  // VTK_VERTEX
+  out += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+  return out;
+}
+
+inline void write_vtu(const std::filesystem::path& path, const ParticleSet& p, const VtuFields& f = {}) {
+  write_file_atomic(path, vtu_text(p, f));
+}
+
+// A .pvd collection: (time, file name relative to the .pvd) per snapshot.
+struct PvdEntry {
+  double time;
+  std::string file;
+};
+
+inline std::string pvd_text(const std::vector<PvdEntry>& entries) {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" byte_order=\"LittleEndian\">\n  <Collection>\n";
+  char buf[64];
+  for (const auto& e : entries) {
+    std::snprintf(buf, sizeof buf, "%.9g", e.time);
+    out += "    <DataSet timestep=\"" + std::string(buf) + "\" group=\"\" part=\"0\" file=\"" + e.file + "\"/>\n";
+  }
+  out += "  </Collection>\n</VTKFile>\n";
+  return out;
+}
+
+inline void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries) {
+  write_file_atomic(path, pvd_text(entries));
+}
+
+}  // namespace tms

@@ -1,0 +1,188 @@
+// tms-fire end to end (examples/fast_firing/fire_app.hpp): every output of a short run, bad input
+// (a clear message, a non-zero code, no half-written output), and checkpoint/resume bit identity
+// through the files. A ~250-particle lattice cylinder read from a CSV keeps it to a few seconds.
+#pragma once
+
+#if !defined(__CUDACC__) && !defined(THRUST_DEVICE_SYSTEM) && __has_include(<toml++/toml.h>)
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <sstream>
+#include <string>
+
+#include "../../examples/fast_firing/fire_app.hpp"
+
+namespace tms_test_fire {
+
+inline std::filesystem::path dir(const char* name) {
+  const auto d = std::filesystem::temp_directory_path() / ("tms-test-fire-" + std::to_string(::getpid())) / name;
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// A cylinder of a simple cubic lattice, spacing 1.97e-7 m, radius 1.015e-7 m (overlaps 1.5 % of d).
+inline std::string lattice_csv() {
+  std::string s = "x,y,z,radius\n";
+  const double a = 1.97e-7;
+  for (int i = -4; i <= 4; ++i)
+    for (int j = -4; j <= 4; ++j)
+      for (int k = 0; k < 7; ++k)
+        if (std::hypot(i, j) <= 3.6)
+          s += tms::detail::format_number(i * a) + "," + tms::detail::format_number(j * a) + "," +
+               tms::detail::format_number(k * a) + ",1.015e-7\n";
+  return s;
+}
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+inline Result run(fire::Options o) {
+  std::ostringstream out, err;
+  o.out = &out;
+  o.err = &err;
+  o.quiet = true;
+  const int code = fire::run(o);
+  return {code, out.str(), err.str()};
+}
+
+// The short scenario: 1623 K instantaneous, 0.6 s of 5 ms steps (120 steps), outputs often.
+inline std::filesystem::path scenario(const std::filesystem::path& d) {
+  tms::write_file_atomic(d / "lattice.csv", lattice_csv());
+  tms::write_file_atomic(d / "short.toml",
+                         "[sample]\nsource = 'file'\nfile = 'lattice.csv'\nouter_layer = 'shell'\n"
+                         "[scaling]\nexperimental_diameter = 5e-3\n"
+                         "[furnace]\nhold_time = 0.6\n[time]\ntime_step = 5e-3\n"
+                         "[output]\nseries_interval = 0.05\nprofile_times = [0.3]\nvtu_interval = 0.2\n"
+                         "csv_interval = 40\ncheckpoint_interval = 0.25\nprobe_count = 3\nplots = false\n");
+  return d / "short.toml";
+}
+
+}  // namespace tms_test_fire
+
+TEST_CASE("tms-fire: a short run writes every output, consistently") {
+  const auto d = tms_test_fire::dir("full");
+  fire::Options o;
+  o.scenario_file = tms_test_fire::scenario(d).string();
+  o.out_dir = (d / "out").string();
+  const auto r = tms_test_fire::run(o);
+  INFO(r.err);
+  REQUIRE(r.code == fire::exit_ok);
+  for (const char* f : {"scenario.resolved.toml", "series.csv", "profiles.csv", "neck_histogram.csv", "section.csv",
+                        "particles.pvd", "particles_000000000.vtu", "particles_000000120.vtu", "particles_000000040.csv",
+                        "checkpoint.bin"})
+    CHECK_MESSAGE(std::filesystem::exists(d / "out" / f), f);
+  // series: header with units, one row per 0.05 s from 0 to 0.6 s, heating from the outside in
+  std::istringstream series(tms::read_file(d / "out" / "series.csv"));
+  std::string header, line, last;
+  std::getline(series, header);
+  CHECK(header.rfind("time_s,furnace_K,centre_K,surface_K,mean_K,relative_density_bulk", 0) == 0);
+  int rows = 0;
+  while (std::getline(series, line)) ++rows, last = line;
+  CHECK(rows == 13);
+  double v[19];
+  std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
+              &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &v[11], &v[12], &v[13], &v[14], &v[15], &v[16], &v[17],
+              &v[18]);
+  CHECK(v[0] == doctest::Approx(0.6));
+  CHECK(v[1] == doctest::Approx(1623.15));
+  CHECK(v[3] > v[2]);                   // surface hotter than centre
+  CHECK(v[2] > 298.15);                 // the centre has started to heat
+  CHECK(v[9] == doctest::Approx(6 * 0.6).epsilon(0.5));  // lattice coordination (surface particles have fewer)
+  // the resolved scenario reruns to the same scenario
+  const tms::Scenario a = tms::read_scenario(d / "out" / "scenario.resolved.toml");
+  CHECK(a.time.time_step == 5e-3);
+  // dry run: prints the derived numbers, writes nothing
+  fire::Options dry = o;
+  dry.dry_run = true;
+  dry.out_dir = (d / "dry").string();
+  const auto rd = tms_test_fire::run(dry);
+  CHECK(rd.code == fire::exit_ok);
+  CHECK(rd.out.find("# S_a") != std::string::npos);
+  CHECK(rd.out.find("TMS time scales") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(d / "dry"));
+}
+
+TEST_CASE("tms-fire: an interrupted run resumes bit-identically") {
+  const auto d = tms_test_fire::dir("resume");
+  fire::Options o;
+  o.scenario_file = tms_test_fire::scenario(d).string();
+  o.out_dir = (d / "straight").string();
+  REQUIRE(tms_test_fire::run(o).code == fire::exit_ok);
+  o.out_dir = (d / "broken").string();
+  o.stop_after_steps = 67;  // as if Ctrl-C came at step 67
+  const auto r1 = tms_test_fire::run(o);
+  CHECK(r1.code == fire::exit_interrupted);
+  CHECK(r1.err.find("--resume") != std::string::npos);
+  fire::Options again;
+  again.resume_dir = (d / "broken").string();
+  const auto r2 = tms_test_fire::run(again);
+  INFO(r2.err);
+  REQUIRE(r2.code == fire::exit_ok);
+  for (const char* f : {"series.csv", "profiles.csv", "neck_histogram.csv", "section.csv", "particles.pvd",
+                        "particles_000000120.vtu", "checkpoint.bin"})
+    CHECK_MESSAGE(tms::read_file(d / "straight" / f) == tms::read_file(d / "broken" / f), f);
+  // resume refuses changes
+  again.sets = {"furnace.hold_time=2"};
+  CHECK(tms_test_fire::run(again).code == fire::exit_usage);
+}
+
+TEST_CASE("tms-fire: bad input is a clear message and a non-zero exit, with no half-written output") {
+  const auto d = tms_test_fire::dir("bad");
+  const auto sc = tms_test_fire::scenario(d);
+  auto with_csv = [&](const std::string& csv) {
+    tms::write_file_atomic(d / "lattice.csv", csv);
+    fire::Options o;
+    o.scenario_file = sc.string();
+    o.out_dir = (d / "out").string();
+    std::filesystem::remove_all(d / "out");
+    return tms_test_fire::run(o);
+  };
+  auto r = with_csv("x,y,z,radius\n0,0,0,1e-7\n1e-7,0,oops,1e-7\n");
+  CHECK(r.code == fire::exit_error);
+  CHECK(r.err.find("lattice.csv:3") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(d / "out" / "series.csv"));
+  r = with_csv("x,y,z,radius\n0,0,0,1e-7\n2e-7,0,0,-1e-7\n");
+  CHECK(r.code == fire::exit_error);
+  CHECK(r.err.find(":3") != std::string::npos);
+  r = with_csv("x,y,z,radius\n0,0,0,1e-7\n2e-7,0,nan,1e-7\n");
+  CHECK(r.code == fire::exit_error);
+  r = with_csv("x,y,z,radius\n0,0,0,1e-7\n0,0,0,1e-7\n");
+  CHECK(r.code == fire::exit_error);
+  CHECK(r.err.find("same position") != std::string::npos);
+  std::filesystem::remove(d / "lattice.csv");
+  r = with_csv("");
+  std::filesystem::remove(d / "lattice.csv");
+  {
+    fire::Options o;
+    o.scenario_file = sc.string();
+    o.out_dir = (d / "out").string();
+    r = tms_test_fire::run(o);
+    CHECK(r.code == fire::exit_error);
+    CHECK(r.err.find("lattice.csv") != std::string::npos);
+  }
+  fire::Options o;
+  o.scenario_file = (d / "none.toml").string();
+  CHECK(tms_test_fire::run(o).code == fire::exit_usage);
+  o.scenario_file.clear();
+  o.sets = {"furnace.hold_temprature=1500"};
+  r = tms_test_fire::run(o);
+  CHECK(r.code == fire::exit_usage);
+  CHECK(r.err.find("did you mean furnace.hold_temperature") != std::string::npos);
+  o.sets = {"time.time_step=-1"};
+  CHECK(tms_test_fire::run(o).code == fire::exit_usage);
+  o.sets.clear();
+  o.backend = "cuda";
+  r = tms_test_fire::run(o);
+  CHECK(r.code == fire::exit_usage);
+  CHECK(r.err.find("without CUDA") != std::string::npos);
+  o.backend = "openmp";
+  o.resume_dir = (d / "nothing").string();
+  CHECK(tms_test_fire::run(o).code == fire::exit_usage);
+}
+
+#endif
