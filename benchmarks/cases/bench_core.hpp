@@ -79,14 +79,18 @@ void mechanics_step(benchmark::State& state) {
 }  // namespace tms_bench_core
 
 #if defined(TMS_BENCH_BACKEND)
-BENCHMARK_TEMPLATE(tms_bench_core::neighbor_build, TMS_BENCH_BACKEND)
-    ->Name("BM_NeighborBuild_VerletList")
-    ->ArgsProduct({{20000, 100000}, {1, 2}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
-BENCHMARK_TEMPLATE(tms_bench_core::mechanics_step, TMS_BENCH_BACKEND)
-    ->Name("BM_MechanicsStep_HertzMindlin")
-    ->ArgsProduct({{20000, 100000}, {1, 2}})
-    ->UseManualTime()
-    ->Unit(benchmark::kMillisecond);
+namespace tms_bench_core {
+inline const bool registered = [] {
+  for (auto* b : {benchmark::RegisterBenchmark("BM_NeighborBuild_VerletList", &neighbor_build<TMS_BENCH_BACKEND>),
+                  benchmark::RegisterBenchmark("BM_MechanicsStep_HertzMindlin", &mechanics_step<TMS_BENCH_BACKEND>)}) {
+#if defined(__CUDACC__)
+    b->Args({20000, 0})->Args({100000, 0});
+#else
+    b->Args({20000, 1})->Args({20000, 2})->Args({100000, 1})->Args({100000, 2});
+#endif
+    b->UseManualTime()->Unit(benchmark::kMillisecond);
+  }
+  return true;
+}();
+}  // namespace tms_bench_core
 #endif

@@ -91,7 +91,7 @@ class Simulation {
                 "a contact law must provide nested Params and trivially copyable State, eval(Params, "
                 "ContactGeometry, State&) -> ContactForce and initial_state(Params, ContactGeometry, bool) -> State");
   static_assert(HeatModel<Heat>, "a heat model must provide Params, enabled, heat_capacity, conductivity, "
-                                 "pair_heat, pair_conductance and particle_heat (use tms::Heat<...> or tms::NoHeat)");
+                                 "pair_heat, pair_conductance, particle_heat and particle_conductance (use tms::Heat<...> or tms::NoHeat)");
   static_assert(Integrator<Integ>, "an integrator must provide moves_particles and advance<Implicit>(ParticleUpdate, x, v, w)");
   static_assert(NeighborSearch<Search, B>,
                 "a neighbour search must provide list<B> with build, needs_rebuild, match_previous and view");
@@ -105,6 +105,8 @@ class Simulation {
   template <class T>
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = has_implicit_damping<Law>();
+  // The explicit heat update has a stability limit wherever some mechanism exchanges heat.
+  static constexpr bool heat_checked = Heat::enabled && (Heat::has_pair_mechanisms || Heat::has_particle_mechanisms);
 
   Simulation(B backend, const ParticleSet& particles, typename Law::Params law, typename Heat::Params heat = {},
              SimulationConfig config = {})
@@ -124,7 +126,7 @@ class Simulation {
     }
     refresh_properties();
     rebuild(!restoring);
-    if constexpr (Heat::enabled && Heat::has_pair_mechanisms)
+    if constexpr (heat_checked)
       if (config_.check_heat_stability) check_heat_step();
   }
 
@@ -262,25 +264,31 @@ class Simulation {
   }
   // Largest stable heat step min_i C_i / sum_j G_ij [s] over the current contacts (infinite if none).
   double max_stable_heat_step() {
-    if constexpr (!(Heat::enabled && Heat::has_pair_mechanisms)) {
+    if constexpr (!heat_checked) {
       return HUGE_VAL;
     } else {
       const std::size_t n = particles_.size();
-      vec<double> g(list_.pair_count());
-      double* G = raw(g);
       const ParticleView p = particles_.view();
       const PairListView l = list_.view();
       const typename Heat::Params h = heat_;
       const double dt = config_.time_step;
-      parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
-        ContactGeometry geo;
-        make_geometry(p, l.first[k], l.second[k], dt, geo);
-        G[k] = geo.overlap > 0 ? Heat::pair_conductance(h, geo) : 0.0;
-      });
+      const double T_env = environment_temperature_;
+      vec<double> g(Heat::has_pair_mechanisms ? list_.pair_count() : 0);
+      double* G = raw(g);
+      if constexpr (Heat::has_pair_mechanisms)
+        parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+          ContactGeometry geo;
+          make_geometry(p, l.first[k], l.second[k], dt, geo);
+          G[k] = geo.overlap > 0 ? Heat::pair_conductance(h, geo) : 0.0;
+        });
       return reduce_min(backend_, n, TMS_LAMBDA(std::size_t i) {
-        double sum = 0;
-        for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
-        for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
+        (void)G;
+        (void)l;
+        double sum = Heat::particle_conductance(h, SurfaceContext{p.radius[i], p.temperature[i], T_env, p.flags[i]});
+        if constexpr (Heat::has_pair_mechanisms) {
+          for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
+          for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
+        }
         const double C = p.thermal_mass[i] * Heat::heat_capacity(h, p.temperature[i]);
         return sum > 0 ? C / sum : HUGE_VAL;
       });
@@ -395,7 +403,7 @@ class Simulation {
     state_.swap(new_state);
     active_.swap(new_active);
     resize_pair_arrays(np);
-    if constexpr (Heat::enabled && Heat::has_pair_mechanisms)
+    if constexpr (heat_checked)
       if (!at_start && config_.check_heat_stability) check_heat_step();
   }
 
@@ -523,8 +531,11 @@ class Simulation {
     if constexpr (implicit) particles_.velocity.swap(velocity_next_);
   }
 
-  // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step.
+  // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step,
+  // and re-checks the heat step limit (c_p, kappa and the necks change it as the run goes).
   void guard() {
+    if constexpr (heat_checked)
+      if (config_.check_heat_stability) check_heat_step();
     const ParticleView p = particles_.view();
     const double dt = config_.time_step;
     const double worst = reduce_max(backend_, p.size, TMS_LAMBDA(std::size_t i) -> double {

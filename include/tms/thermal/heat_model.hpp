@@ -81,6 +81,10 @@ struct Heat {
   static TMS_HD TMS_INLINE double pair_conductance(const Params& p, const ContactGeometry& g) {
     return conductance_impl(p, g, std::index_sequence_for<M...>{});
   }
+  // Sum of the particle mechanisms' conductances to the furnace [W/K] (for the stability limit).
+  static TMS_HD TMS_INLINE double particle_conductance(const Params& p, const SurfaceContext& c) {
+    return particle_conductance_impl(p, c, std::index_sequence_for<M...>{});
+  }
   // Sum of the particle mechanisms: heat flow into the particle [W].
   static TMS_HD TMS_INLINE double particle_heat(const Params& p, const SurfaceContext& c) {
     return particle_heat_impl(p, c, std::index_sequence_for<M...>{});
@@ -102,6 +106,21 @@ struct Heat {
     double q = 0.0;
     ((q += term_conductance<M>(detail::pack_get<I>(p.mechanisms), g)), ...);
     return q;
+  }
+  template <class X>
+  static constexpr bool has_surface_conductance = requires(const typename X::Params& q, const SurfaceContext& c) {
+    { X::conductance(q, c) } -> std::convertible_to<double>;
+  };
+  template <std::size_t... I>
+  static TMS_HD TMS_INLINE double particle_conductance_impl(const Params& p, const SurfaceContext& c, std::index_sequence<I...>) {
+    double g = 0.0;
+    ((g += term_surface_conductance<M>(detail::pack_get<I>(p.mechanisms), c)), ...);
+    return g;
+  }
+  template <class X>
+  static TMS_HD TMS_INLINE double term_surface_conductance(const typename X::Params& q, const SurfaceContext& c) {
+    if constexpr (ParticleHeatMechanism<X> && has_surface_conductance<X>) return X::conductance(q, c);
+    else return 0.0;
   }
   template <std::size_t... I>
   static TMS_HD TMS_INLINE double particle_heat_impl(const Params& p, const SurfaceContext& c, std::index_sequence<I...>) {
@@ -137,6 +156,7 @@ struct NoHeat {
   static TMS_HD TMS_INLINE double pair_heat(const Params&, const ContactGeometry&) { return 0.0; }
   static TMS_HD TMS_INLINE double pair_conductance(const Params&, const ContactGeometry&) { return 0.0; }
   static TMS_HD TMS_INLINE double particle_heat(const Params&, const SurfaceContext&) { return 0.0; }
+  static TMS_HD TMS_INLINE double particle_conductance(const Params&, const SurfaceContext&) { return 0.0; }
 };
 
 template <class H>
@@ -147,6 +167,7 @@ concept HeatModel = requires { typename H::Params; { H::enabled } -> std::conver
       { H::pair_heat(p, g) } -> std::convertible_to<double>;
       { H::pair_conductance(p, g) } -> std::convertible_to<double>;
       { H::particle_heat(p, c) } -> std::convertible_to<double>;
+      { H::particle_conductance(p, c) } -> std::convertible_to<double>;
     };
 
 }  // namespace tms
