@@ -1,0 +1,57 @@
+# tests: one doctest executable per backend. Each driver includes a generated header that includes
+# every tests/cases/*.hpp, so a case is written once and runs on every backend of the build
+# (TEST_CASE_TEMPLATE over TMS_TEST_BACKENDS). Plus: every public header compiled alone
+# (tests/headers) and a consumer project built against the installed package (tests/install).
+find_package(doctest QUIET)
+if(NOT doctest_FOUND)
+  message(FATAL_ERROR "tms tests need doctest (Debian: doctest-dev; scripts/install-deps installs it), "
+                      "or configure with -DTMS_BUILD_TESTS=OFF")
+endif()
+
+set(TMS_TEST_GENERATED_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
+tms_case_list("${TMS_TEST_GENERATED_DIR}/tms_test_cases.hpp" "${CMAKE_CURRENT_SOURCE_DIR}/cases")
+
+# Tests use 2 OpenMP threads (CI has 2 cores): results do not depend on the machine, and a driver
+# claims both cores (PROCESSORS 2) so two drivers never spin against each other under ctest -j2.
+set(TMS_TEST_THREADS 2 CACHE STRING "OMP_NUM_THREADS for the host test drivers")
+
+# tms_add_test_driver(<target> <source> <ctest label> <backend targets>...)
+function(tms_add_test_driver target source label)
+  add_executable(${target} ${source})
+  target_include_directories(${target} PRIVATE "${TMS_TEST_GENERATED_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
+  target_link_libraries(${target} PRIVATE ${ARGN} doctest::doctest)
+  tms_target_warnings(${target})
+  add_test(NAME ${target} COMMAND ${target})
+  set_tests_properties(${target} PROPERTIES LABELS "${label}")
+  if(NOT label STREQUAL "cuda")
+    set_tests_properties(${target} PROPERTIES PROCESSORS ${TMS_TEST_THREADS}
+                         ENVIRONMENT "OMP_NUM_THREADS=${TMS_TEST_THREADS}")
+  endif()
+endfunction()
+
+# The CUDA-path drivers link the OpenMP backend too: cases compare each backend with the host one.
+tms_add_test_driver(tms_tests_openmp driver_openmp.cpp openmp tms::openmp)
+if(TARGET tms::cuda_on_cpu)
+  tms_add_test_driver(tms_tests_thrust_omp driver_thrust_omp.cpp thrust_omp tms::cuda_on_cpu tms::openmp)
+endif()
+if(TARGET tms::cuda)
+  # Registered for GPU machines; CI (no GPU) only compiles it.
+  tms_add_test_driver(tms_tests_cuda driver_cuda.cu cuda tms::cuda tms::openmp)
+endif()
+
+add_subdirectory(headers)
+
+# The installed package, used as an outside project would (find_package(tms) + tms::openmp).
+if(TMS_INSTALL)
+  add_test(NAME tms_install_consumer
+    COMMAND "${CMAKE_COMMAND}"
+      "-DTMS_BUILD_DIR=${PROJECT_BINARY_DIR}"
+      "-DTMS_CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install"
+      "-DTMS_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check"
+      "-DTMS_CONFIG=$<CONFIG>"
+      "-DTMS_GENERATOR=${CMAKE_GENERATOR}"
+      "-DTMS_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+      "-DTMS_CXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      -P "${PROJECT_SOURCE_DIR}/cmake/TmsInstallCheck.cmake")
+  set_tests_properties(tms_install_consumer PROPERTIES LABELS install)
+endif()
