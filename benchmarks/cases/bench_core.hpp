@@ -10,29 +10,20 @@
 #include <chrono>
 #include <string>
 
-#include "packed_bed.hpp"
+#include "bench_common.hpp"
 #include "tms/contact/hertz_mindlin.hpp"
 #include "tms/core/simulation.hpp"
 
 namespace tms_bench_core {
 
-template <class B>
-B backend_with(int threads) {
-  B backend{};
-  if constexpr (requires { backend.threads; }) backend.threads = threads;
-  (void)threads;
-  return backend;
-}
-
-inline tms::ParticleSet bed(std::size_t n) {
-  return tms::bench::load_packed_bed(tms::bench::data_dir() + "/packed-bed-" + std::to_string(n / 1000) + "k.txt");
-}
+using tms::bench::backend_with;
+using tms::bench::packed_bed;
 
 template <class B>
 void neighbor_build(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const B backend = backend_with<B>(static_cast<int>(state.range(1)));
-  const tms::ParticleSet p = bed(n);
+  const tms::ParticleSet p = packed_bed(n);
   typename B::template vector<tms::Vec3> x;
   typename B::template vector<double> r;
   tms::from_host(backend, p.position, x);
@@ -61,19 +52,8 @@ void mechanics_step(benchmark::State& state) {
   cfg.time_step = 1e-3;
   cfg.mass_scale = 1.8e19;  // the paper's mass scaling: the bed barely moves, as in a green body
   cfg.guard_interval = 0;
-  tms::Simulation<B, tms::HertzMindlin> sim(backend, bed(n), tms::HertzMindlin::make(3.8e11, 0.23, 0.1), {}, cfg);
-  sim.run(3);
-  tms::fence(backend);
-  double seconds = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.run(10);
-    tms::fence(backend);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    state.SetIterationTime(dt / 10);
-    seconds += dt;
-  }
-  state.counters["particle_steps_per_s"] = benchmark::Counter(10.0 * static_cast<double>(n) * state.iterations() / seconds);
+  tms::Simulation<B, tms::HertzMindlin> sim(backend, packed_bed(n), tms::HertzMindlin::make(3.8e11, 0.23, 0.1), {}, cfg);
+  tms::bench::time_steps(state, sim);
 }
 
 }  // namespace tms_bench_core

@@ -12,7 +12,7 @@
 #include <string>
 #include <type_traits>
 
-#include "packed_bed.hpp"
+#include "bench_common.hpp"
 #include "tms/contact/no_force.hpp"
 #include "tms/core/integrator.hpp"
 #include "tms/core/simulation.hpp"
@@ -26,13 +26,7 @@
 
 namespace tms_bench_heat {
 
-template <class B>
-B backend_with(int threads) {
-  B backend{};
-  if constexpr (requires { backend.threads; }) backend.threads = threads;
-  (void)threads;
-  return backend;
-}
+using tms::bench::backend_with;
 
 template <class B, class... M>
 void heat_step(benchmark::State& state) {
@@ -40,7 +34,7 @@ void heat_step(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const B backend = backend_with<B>(static_cast<int>(state.range(1)));
   tms::ParticleSet p =
-      tms::bench::load_packed_bed(tms::bench::data_dir() + "/packed-bed-" + std::to_string(n / 1000) + "k.txt");
+      tms::bench::packed_bed(n);
   // the paper's outer layer: R0 = R / 1.015, the radius before scaling (MODEL.md 6)
   tms::mark_outer_layer(p, tms::bounding_cylinder(p), p.radius[0] / 1.015);
   const auto S = tms::ThermalSimilarity::from_diameters(22e-6, 20e-3);  // the paper's 1.1e-3, 1.21e-6
@@ -56,19 +50,7 @@ void heat_step(benchmark::State& state) {
   cfg.guard_interval = 0;
   cfg.environment_temperature = 1623.15;
   tms::Simulation<B, tms::NoForce, Heat, tms::Frozen> sim(backend, p, {}, h, cfg);
-  sim.run(3);
-  tms::fence(backend);
-  double seconds = 0;
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.run(10);
-    tms::fence(backend);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    state.SetIterationTime(dt / 10);
-    seconds += dt;
-  }
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(10.0 * static_cast<double>(n) * static_cast<double>(state.iterations()) / seconds);
+  tms::bench::time_steps(state, sim);
   state.counters["pairs"] = static_cast<double>(sim.neighbor_list().pair_count());
 }
 

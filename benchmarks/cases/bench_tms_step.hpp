@@ -13,7 +13,7 @@
 #include <chrono>
 #include <string>
 
-#include "packed_bed.hpp"
+#include "bench_common.hpp"
 #include "tms/contact/tms_law.hpp"
 #include "tms/core/simulation.hpp"
 #include "tms/thermal/conduction.hpp"
@@ -23,21 +23,12 @@
 namespace tms_bench_sintering {
 
 template <class B>
-B make_backend(int threads) {
-  B backend{};
-  if constexpr (requires { backend.threads; }) backend.threads = threads;
-  (void)threads;
-  return backend;
-}
-
-template <class B>
 void tms_step(benchmark::State& state) {
   using Law = tms::TmsContact<>;
   using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  tms::ParticleSet bed = tms::bench::load_packed_bed(tms::bench::data_dir() + "/packed-bed-" +
-                                                     std::to_string(n / 1000) + "k.txt");
+  tms::ParticleSet bed = tms::bench::packed_bed(n);
   const Law::Params law = Law::make();
   const double T_min = law.selector.minimum_temperature;
   double z_lo = bed.position[0].z, z_hi = z_lo;
@@ -51,21 +42,10 @@ void tms_step(benchmark::State& state) {
   tms::SimulationConfig config;
   config.time_step = 1e-3;
   config.mass_scale = 1.8e19;
-  const B backend = make_backend<B>(threads);
+  const B backend = tms::bench::backend_with<B>(threads);
   tms::Simulation<B, Law, Heat> sim(backend, bed, law, heat, config);
-  sim.run(5);  // regimes decided, first kernels warm
-  tms::fence(sim.backend());
-
-  for (auto _ : state) {
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.step();
-    tms::fence(sim.backend());
-    state.SetIterationTime(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-  }
+  tms::bench::time_steps(state, sim, 1);
   const tms::RegimeCounts regimes = tms::count_regimes(sim.contacts());
-  state.counters["particle_steps_per_s"] =
-      benchmark::Counter(static_cast<double>(bed.size()) * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
   state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
   state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
 }

@@ -17,7 +17,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <charconv>
 #include <cmath>
 #include <cstddef>
@@ -35,6 +34,7 @@
 
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
+#include "tms/io/atomic_file.hpp"
 
 namespace tms::io {
 
@@ -236,29 +236,7 @@ inline std::string format_particle_csv(const ParticleSet& p) {
 
 // Writes the particles to `path` atomically (temporary file beside it, then rename).
 inline void write_particle_csv(const std::filesystem::path& path, const ParticleSet& particles) {
-  const std::string text = format_particle_csv(particles);
-  std::filesystem::path tmp = path;
-  static std::atomic<unsigned> writes{0};  // distinct temporaries for concurrent writers in one process
-  tmp += ".tmp" + std::to_string(writes.fetch_add(1));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("tms::io::write_particle_csv: cannot create '" + tmp.string() + "'");
-    out.write(text.data(), static_cast<std::streamsize>(text.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignore;
-      std::filesystem::remove(tmp, ignore);
-      throw std::runtime_error("tms::io::write_particle_csv: write error on '" + tmp.string() + "'");
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    throw std::runtime_error("tms::io::write_particle_csv: cannot rename '" + tmp.string() + "' to '" +
-                             path.string() + "': " + ec.message());
-  }
+  write_file_atomic(path, format_particle_csv(particles));
 }
 
 }  // namespace tms::io

@@ -30,6 +30,27 @@ struct PairListView {
   std::size_t pair_count;
 };
 
+namespace detail {
+// The partners j > i of particle i within R_i + R_j + skin, found through the cell grid.
+struct HalfPartners {
+  CellGridView grid;
+  const Vec3* position;
+  const double* radius;
+  double skin;
+
+  template <class F>
+  TMS_HD TMS_INLINE void operator()(int i, F&& f) const {
+    const Vec3 xi = position[i];
+    const double ri = radius[i];
+    grid.for_each_near(xi, [&](int j) {
+      if (j <= i) return;
+      const double cut = ri + radius[j] + skin;
+      if (norm2(position[j] - xi) < cut * cut) f(j);
+    });
+  }
+};
+}  // namespace detail
+
 template <Backend B>
 class VerletList {
  public:
@@ -46,26 +67,17 @@ class VerletList {
       throw std::invalid_argument("tms::VerletList: skin must be finite and >= 0, got " + std::to_string(skin));
     const double rmax = n ? reduce_max(backend, n, TMS_LAMBDA(std::size_t i) { return radius[i]; }) : 0.0;
     grid_.build(backend, position, n, 2.0 * rmax + skin);
-    const CellGridView g = grid_.view();
 
     previous_offsets_.swap(offsets_);
     previous_second_.swap(second_);
     offsets_.resize(n + 1);
     counts_.resize(n + 1);
     int* count = raw(counts_);
-    const Vec3* x = position;
-    const double* r = radius;
+    const detail::HalfPartners partners{grid_.view(), position, radius, skin};
     parallel_for(backend, n, TMS_LAMBDA(std::size_t ii) {
-      const int i = static_cast<int>(ii);
-      const Vec3 xi = x[i];
-      const double ri = r[i];
       int c = 0;
-      g.for_each_near(xi, [&](int j) {
-        if (j <= i) return;
-        const double cut = ri + r[j] + skin;
-        if (norm2(x[j] - xi) < cut * cut) ++c;
-      });
-      count[i] = c;
+      partners(static_cast<int>(ii), [&](int) { ++c; });
+      count[ii] = c;
     });
     parallel_for(backend, 1, TMS_LAMBDA(std::size_t) { count[n] = 0; });
     const int total = exclusive_scan(backend, counts_, offsets_);
@@ -77,23 +89,16 @@ class VerletList {
     int* se = raw(second_);
     parallel_for(backend, n, TMS_LAMBDA(std::size_t ii) {
       const int i = static_cast<int>(ii);
-      const Vec3 xi = x[i];
-      const double ri = r[i];
       const int b = off[i];
       int c = 0;
-      g.for_each_near(xi, [&](int j) {
-        if (j <= i) return;
-        const double cut = ri + r[j] + skin;
-        if (norm2(x[j] - xi) < cut * cut) {
-          // insertion into the sorted row
-          int k = b + c;
-          while (k > b && se[k - 1] > j) {
-            se[k] = se[k - 1];
-            --k;
-          }
-          se[k] = j;
-          ++c;
+      partners(i, [&](int j) {  // insertion into the sorted row
+        int k = b + c;
+        while (k > b && se[k - 1] > j) {
+          se[k] = se[k - 1];
+          --k;
         }
+        se[k] = j;
+        ++c;
       });
       for (int k = b; k < b + c; ++k) fi[k] = i;
     });
@@ -120,7 +125,7 @@ class VerletList {
 
     reference_position_.resize(n);
     Vec3* ref = raw(reference_position_);
-    parallel_for(backend, n, TMS_LAMBDA(std::size_t i) { ref[i] = x[i]; });
+    parallel_for(backend, n, TMS_LAMBDA(std::size_t i) { ref[i] = position[i]; });
     skin_ = skin;
     ++builds_;
   }
