@@ -27,6 +27,9 @@
 #include <vector>
 
 #include <tms/backend/openmp.hpp>
+#if defined(TMS_FIRE_WITH_CUDA)
+#include <tms/backend/cuda.hpp>
+#endif
 #include <tms/tms.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
@@ -585,7 +588,9 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
   if (!opt.quiet) {
     err << "tms-fire: " << d.particles << " particles, " << d.outer << " outer, S_a = " << detail::g(d.area_scaling)
         << ", S_l = " << detail::g(d.length_scaling) << ", " << d.total_steps << " steps of " << dt << " s on "
-        << B::name << " (" << backend.thread_count() << " threads)\n"
+        << B::name;
+    if constexpr (requires { backend.thread_count(); }) err << " (" << backend.thread_count() << " threads)";
+    err << "\n"
         << d.time_scales;
   }
 
