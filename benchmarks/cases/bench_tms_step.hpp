@@ -15,6 +15,7 @@
 
 #include "bench_common.hpp"
 #include "tms/contact/tms_law.hpp"
+#include "tms/sample/packing.hpp"
 #include "tms/core/simulation.hpp"
 #include "tms/thermal/conduction.hpp"
 #include "tms/thermal/heat_model.hpp"
@@ -28,7 +29,15 @@ void tms_step(benchmark::State& state) {
   using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  tms::ParticleSet bed = tms::bench::packed_bed(n);
+  // The shared beds for 20k and 100k; larger sizes (the paper's 1.16M) are generated green bodies.
+  tms::ParticleSet bed;
+  if (n <= 100000) {
+    bed = tms::bench::packed_bed(n);
+  } else {
+    tms::PackingSpec spec;
+    spec.container = tms::cylinder_for(n, spec.radius);
+    bed = tms::generate_packing(tms::bench::backend_with<B>(threads), spec);
+  }
   const Law::Params law = Law::make();
   const double T_min = law.selector.minimum_temperature;
   double z_lo = bed.position[0].z, z_hi = z_lo;
@@ -58,7 +67,7 @@ inline const bool registered = [] {
   benchmark::internal::Benchmark* b =
       benchmark::RegisterBenchmark("BM_TmsStep_TmsContact", &tms_step<TMS_BENCH_BACKEND>);
 #if defined(__CUDACC__)
-  b->Args({100000, 0});
+  b->Args({100000, 0})->Args({1160000, 0});
 #else
   b->Args({100000, 1})->Args({100000, 2});
 #endif
