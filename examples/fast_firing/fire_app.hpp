@@ -186,6 +186,19 @@ struct Derived {
   std::string time_scales;
 };
 
+// What the time-scale report (tms/contact/timescales.hpp) needs from a scenario and its derived numbers.
+inline tms::TimeScaleInput time_scale_input(const tms::Scenario& sc, const Derived& d, double dt) {
+  tms::TimeScaleInput in;
+  in.radius = d.mean_radius;
+  in.density = sc.material.density;
+  in.mass_scale = sc.scaling.mass_scale;
+  in.time_step = dt;
+  in.temperature = sc.furnace.hold_temperature;
+  in.green_overlap = d.green_overlap;
+  in.thermal_limit = std::isfinite(d.thermal_limit) ? d.thermal_limit : 0.0;
+  return in;
+}
+
 template <class Props>
 using HeatModel = tms::Heat<Props, tms::Conduction, tms::Radiation, tms::Convection>;
 using Law = tms::TmsContact<>;
@@ -493,14 +506,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
         << detail::g(d.length_scaling) << "\n";
     out << "# steps                      " << d.total_steps << " of " << detail::g(dt) << " s to t = " << detail::g(sc.total_time()) << " s\n";
     out << "# thermal limit (estimate)   " << detail::g(d.thermal_limit) << " s (green, cold, z = 6)\n";
-    tms::TimeScaleInput in;
-    in.radius = d.mean_radius;
-    in.density = sc.material.density;
-    in.mass_scale = sc.scaling.mass_scale;
-    in.time_step = dt;
-    in.temperature = sc.furnace.hold_temperature;
-    in.green_overlap = d.green_overlap;
-    in.thermal_limit = d.thermal_limit;
+    const tms::TimeScaleInput in = time_scale_input(sc, d, dt);
     try {
       const auto ts = tms::time_scales(law, in);
       std::istringstream lines(ts.text);
@@ -575,15 +581,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
     if (!(d.green_overlap > 0)) d.green_overlap = 1e-3 * d.mean_radius;
     d.green_overlap = std::min(d.green_overlap, 0.5 * d.mean_radius);
     d.thermal_limit = sim.max_stable_heat_step();
-    tms::TimeScaleInput in;
-    in.radius = d.mean_radius;
-    in.density = sc.material.density;
-    in.mass_scale = sc.scaling.mass_scale;
-    in.time_step = dt;
-    in.temperature = sc.furnace.hold_temperature;
-    in.green_overlap = d.green_overlap;
-    in.thermal_limit = std::isfinite(d.thermal_limit) ? d.thermal_limit : 0.0;
-    d.time_scales = tms::time_scales(law, in).text;
+    d.time_scales = tms::time_scales(law, time_scale_input(sc, d, dt)).text;
   }
   if (!opt.quiet) {
     err << "tms-fire: " << d.particles << " particles, " << d.outer << " outer, S_a = " << detail::g(d.area_scaling)
