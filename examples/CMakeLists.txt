@@ -1,11 +1,20 @@
 # examples: every folder examples/<name>/ with a main.cpp becomes build/bin/tms-<name> ('_' -> '-'),
 # built from all of that folder's .cpp files and linked to tms::openmp. examples/fast_firing/ is the
 # application tms-fire; it alone needs toml++, CLI11 and fmt, and is skipped with a warning without them.
+# In a CUDA build (TMS_ENABLE_CUDA) tms-fire is instead tms_example_fast_firing_cuda: the same .cpp
+# files (host compiler, toml++) plus run_cuda.cu (nvcc, the CUDA path), with TMS_FIRE_WITH_CUDA, so
+# that one binary has --backend openmp and --backend cuda; tms_cuda_binaries builds it too.
 file(GLOB _tms_example_mains CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/main.cpp")
 list(SORT _tms_example_mains)
 
 # `cmake --build --preset default` builds only this: the examples, not the tests.
 add_custom_target(tms_examples)
+
+function(tms_add_to_cuda_binaries target)
+  if(TARGET tms_cuda_binaries)
+    add_dependencies(tms_cuda_binaries ${target})
+  endif()
+endfunction()
 
 function(tms_find_fire_dependencies out_var)
   set(_missing "")
@@ -53,7 +62,19 @@ foreach(_main IN LISTS _tms_example_mains)
   endif()
 
   file(GLOB _sources CONFIGURE_DEPENDS "${_dir}/*.cpp")
-  add_executable(${_target} ${_sources})
+  if(_name STREQUAL "fast_firing" AND TMS_ENABLE_CUDA AND CMAKE_CUDA_COMPILER AND TARGET tms::cuda)
+    # toml++ stays in the host compiler's translation units: nvcc compiles only run_cuda.cu.
+    set(_target tms_example_fast_firing_cuda)
+    add_executable(${_target} ${_sources} "${_dir}/run_cuda.cu")
+    target_link_libraries(${_target} PRIVATE tms::cuda)
+    target_compile_definitions(${_target} PRIVATE TMS_FIRE_WITH_CUDA)
+    # tms_cuda_binaries is made after this folder (top-level CMakeLists.txt): join it at the end (EVAL:
+    # a deferred call's arguments are otherwise expanded only when it runs).
+    cmake_language(EVAL CODE
+      "cmake_language(DEFER DIRECTORY \"${PROJECT_SOURCE_DIR}\" CALL tms_add_to_cuda_binaries ${_target})")
+  else()
+    add_executable(${_target} ${_sources})
+  endif()
   set_target_properties(${_target} PROPERTIES OUTPUT_NAME ${_program})
   target_include_directories(${_target} PRIVATE "${_dir}")
   target_link_libraries(${_target} PRIVATE tms::openmp)

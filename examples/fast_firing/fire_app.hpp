@@ -1,6 +1,7 @@
-// fire_app.hpp: the fast-firing application behind tms-fire (MODEL.md 6-9), as a function so the
-// tests can run it: read or build a scenario, make the green body, fire it in the furnace and write
-// every output (docs/fast_firing.md lists them). main.cpp only parses the command line.
+// fire_app.hpp: the simulation part of tms-fire (MODEL.md 6-9), templated on the backend: make the
+// green body, fire it in the furnace and write every output (docs/fast_firing.md lists them), for a
+// scenario already resolved. No toml++ here, so nvcc compiles it (run_cuda.cu); resolving the scenario
+// from files and --set, and fire::run, are in fire_run.hpp (host only). main.cpp parses the command line.
 //
 // Determinism: every output happens at a step count fixed by the scenario, and the application's own
 // state (the series so far, the initial sample size, the snapshot list) travels in the checkpoint, so
@@ -27,9 +28,6 @@
 #include <vector>
 
 #include <tms/backend/openmp.hpp>
-#if defined(TMS_FIRE_WITH_CUDA)
-#include <tms/backend/cuda.hpp>
-#endif
 #include <tms/tms.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
@@ -52,26 +50,11 @@
 #include <tms/thermal/properties.hpp>
 #include <tms/thermal/radiation.hpp>
 
+#include "fire_options.hpp"
+
 namespace fire {
 
 inline constexpr const char* version = TMS_VERSION_STRING;
-
-struct Options {
-  std::string scenario_file;          // empty: the built-in default
-  std::string out_dir = "fire-out";
-  std::vector<std::string> sets;      // section.key=value overrides
-  std::string backend = "openmp";
-  int threads = 0;                    // 0: OpenMP default
-  std::string resume_dir;             // continue the run in this folder
-  bool dry_run = false;
-  bool quiet = false;
-  std::size_t stop_after_steps = 0;   // testing: behave as if SIGINT arrived after this many steps (0: never)
-  std::ostream* out = &std::cout;     // resolved parameters and summary
-  std::ostream* err = &std::cerr;     // progress and errors
-};
-
-// Exit codes.
-inline constexpr int exit_ok = 0, exit_error = 1, exit_usage = 2, exit_interrupted = 130;
 
 // The built-in default: a scaled-down 1350 °C instantaneous firing of a 3 um Al2O3 cylinder (about
 // 3000 particles; smaller cylinders do not pack to 0.62) standing for a 10 mm sample (S_a = 3e-4,
@@ -428,32 +411,15 @@ inline std::string signature(const std::string& resolved_toml) {
          std::to_string(tms::detail::fnv1a(resolved_toml.data(), resolved_toml.size()));
 }
 
-// Resolves the scenario from the options (file or default, then --set, then checks).
-inline tms::Scenario resolve_scenario(const Options& opt) {
-  tms::Scenario s;
-  if (!opt.resume_dir.empty()) {
-    if (!opt.scenario_file.empty() || !opt.sets.empty())
-      throw tms::ScenarioError("--resume continues the run exactly as it was: give no scenario file and no --set with it");
-    const auto path = std::filesystem::path(opt.resume_dir) / "scenario.resolved.toml";
-    if (!std::filesystem::exists(path))
-      throw tms::ScenarioError(opt.resume_dir + ": not a tms-fire output folder (no scenario.resolved.toml)");
-    return tms::read_scenario(path);
-  }
-  s = opt.scenario_file.empty() ? default_scenario() : tms::read_scenario(opt.scenario_file);
-  for (const auto& a : opt.sets) tms::apply_override(s, a);
-  tms::validate_scenario(s, opt.sets.empty() ? (opt.scenario_file.empty() ? "default scenario" : opt.scenario_file)
-                                             : "scenario with --set");
-  return s;
-}
-
+// `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
+// scenario.resolved.toml and hashed into the checkpoint signature.
 template <class B, class Props>
-int run_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
+int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
   using Sim = tms::Simulation<B, Law, HeatModel<Props>>;
   std::ostream& out = *opt.out;
   std::ostream& err = *opt.err;
   const bool resuming = !opt.resume_dir.empty();
   const std::filesystem::path dir = resuming ? std::filesystem::path(opt.resume_dir) : std::filesystem::path(opt.out_dir);
-  const std::string resolved = tms::scenario_to_toml(sc);
   const Law::Params law = make_law(sc);
   const tms::FurnaceProgram furnace = make_furnace(sc);
   const double dt = sc.time.time_step;
@@ -776,34 +742,9 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
 }
 
 template <class B>
-int run_backend(const B& backend, const Options& opt, const tms::Scenario& sc) {
-  if (sc.material.properties == "constant") return run_with<B, tms::ConstantProperties>(backend, opt, sc);
-  return run_with<B, tms::AluminaProperties>(backend, opt, sc);
-}
-
-// Runs the application; never throws: errors are a message on opt.err and a non-zero code.
-inline int run(const Options& opt) {
-  try {
-    if (opt.backend != "openmp" && opt.backend != "cuda")
-      throw tms::ScenarioError("--backend " + opt.backend + ": allowed: openmp or cuda");
-    if (opt.threads < 0) throw tms::ScenarioError("--threads " + std::to_string(opt.threads) + ": allowed: >= 0 (0: OpenMP default)");
-    const tms::Scenario sc = resolve_scenario(opt);
-    if (opt.backend == "cuda") {
-#if defined(TMS_FIRE_WITH_CUDA)
-      return run_backend(tms::Cuda{}, opt, sc);
-#else
-      throw tms::ScenarioError("--backend cuda: this tms-fire was built without CUDA (configure with the cuda preset, "
-                               "TMS_ENABLE_CUDA=ON, on a machine with nvcc); use --backend openmp");
-#endif
-    }
-    return run_backend(tms::OpenMP{opt.threads}, opt, sc);
-  } catch (const tms::ScenarioError& e) {
-    *opt.err << "tms-fire: " << e.what() << "\n";
-    return exit_usage;
-  } catch (const std::exception& e) {
-    *opt.err << "tms-fire: " << e.what() << "\n";
-    return exit_error;
-  }
+int run_backend(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
+  if (sc.material.properties == "constant") return run_with<B, tms::ConstantProperties>(backend, opt, sc, resolved);
+  return run_with<B, tms::AluminaProperties>(backend, opt, sc, resolved);
 }
 
 }  // namespace fire

@@ -1,11 +1,12 @@
 // tms-fire: fast firing of a powder compact in a virtual furnace (MODEL.md 6-9). The command line
-// only; the application is fire_app.hpp. docs/fast_firing.md describes the scenario keys and outputs.
+// only; the application is fire_run.hpp (scenario, host) over fire_app.hpp (simulation), and with
+// TMS_FIRE_WITH_CUDA also run_cuda.cu (the CUDA path, nvcc). docs/fast_firing.md describes the keys.
 //
 //   tms-fire [SCENARIO.toml] [--out DIR] [--set section.key=value ...] [--backend openmp|cuda]
 //            [--threads N] [--resume DIR] [--dry-run] [--quiet]
 #include <CLI/CLI.hpp>
 
-#include "fire_app.hpp"
+#include "fire_run.hpp"
 
 int main(int argc, char** argv) {
   fire::Options opt;

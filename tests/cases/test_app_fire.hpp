@@ -12,7 +12,7 @@
 #include <sstream>
 #include <string>
 
-#include "../../examples/fast_firing/fire_app.hpp"
+#include "../../examples/fast_firing/fire_run.hpp"
 
 namespace tms_test_fire {
 

@@ -15,6 +15,7 @@
 #include <tms/io/atomic_file.hpp>
 #include <tms/io/checkpoint.hpp>
 #include <tms/io/scenario.hpp>
+#include <tms/io/scenario_toml.hpp>
 #include <tms/io/vtk.hpp>
 
 namespace tms_test_io {

@@ -1,0 +1,29 @@
+// fire_options.hpp: tms-fire's command-line options and exit codes, shared by the host part
+// (main.cpp, fire_run.hpp) and the simulation part (fire_app.hpp, run_cuda.cu).
+#pragma once
+
+#include <cstddef>
+#include <iostream>
+#include <string>
+#include <vector>
+
+namespace fire {
+
+struct Options {
+  std::string scenario_file;          // empty: the built-in default
+  std::string out_dir = "fire-out";
+  std::vector<std::string> sets;      // section.key=value overrides
+  std::string backend = "openmp";
+  int threads = 0;                    // 0: OpenMP default
+  std::string resume_dir;             // continue the run in this folder
+  bool dry_run = false;
+  bool quiet = false;
+  std::size_t stop_after_steps = 0;   // testing: behave as if SIGINT arrived after this many steps (0: never)
+  std::ostream* out = &std::cout;     // resolved parameters and summary
+  std::ostream* err = &std::cerr;     // progress and errors
+};
+
+// Exit codes.
+inline constexpr int exit_ok = 0, exit_error = 1, exit_usage = 2, exit_interrupted = 130;
+
+}  // namespace fire
