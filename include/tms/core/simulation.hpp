@@ -491,9 +491,11 @@ class Simulation {
         tau -= (R - pa[k]) * pt[k];  // torque (a_i n) x (-F_t), arm a_i = R_i - delta/2
         if constexpr (Heat::has_pair_mechanisms) Q += ph[k];
         if constexpr (implicit) {
-          const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
-          C += c;
-          Cv += c * p.velocity[l.second[k]];
+          if (pd[2 * k] != 0.0 || pd[2 * k + 1] != 0.0) {  // elastic and open pairs add nothing
+            const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
+            C += c;
+            Cv += c * p.velocity[l.second[k]];
+          }
         }
       }
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
@@ -502,9 +504,11 @@ class Simulation {
         tau -= (R - pa[k]) * pt[k];  // torque (-a_j n) x F_t
         if constexpr (Heat::has_pair_mechanisms) Q -= ph[k];
         if constexpr (implicit) {
-          const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
-          C += c;
-          Cv += c * p.velocity[l.first[k]];
+          if (pd[2 * k] != 0.0 || pd[2 * k + 1] != 0.0) {
+            const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
+            C += c;
+            Cv += c * p.velocity[l.first[k]];
+          }
         }
       }
       const unsigned fl = p.flags[i];
