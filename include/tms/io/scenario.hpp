@@ -345,27 +345,36 @@ inline void validate_scenario(const Scenario& sc, const std::string& where) {
          format_number(sc.time.time_step) + " s");
 }
 
+namespace detail {
+// A field's current value as text (TOML syntax for numbers, booleans and arrays); `quote` writes a string.
+template <class Quote>
+std::string format_value(const ScenarioField& f, Quote quote) {
+  std::string value;
+  std::visit(
+      [&](auto* ref) {
+        using T = std::remove_pointer_t<decltype(ref)>;
+        if constexpr (std::is_same_v<T, double>) value = format_number(*ref);
+        else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
+        else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
+        else if constexpr (std::is_same_v<T, std::string>) value = quote(*ref);
+        else {
+          value = "[";
+          for (std::size_t i = 0; i < ref->size(); ++i) value += (i ? ", " : "") + format_number((*ref)[i]);
+          value += "]";
+        }
+      },
+      f.ref);
+  return value;
+}
+}  // namespace detail
+
 // A Markdown table of every key: section, key, default, unit, allowed, meaning (docs/fast_firing.md).
 inline std::string scenario_reference_table() {
   Scenario s;
   std::ostringstream out;
   out << "| key | default | unit | allowed | meaning |\n|---|---|---|---|---|\n";
   visit_fields(s, [&](const detail::ScenarioField& f) {
-    std::string value;
-    std::visit(
-        [&](auto* ref) {
-          using T = std::remove_pointer_t<decltype(ref)>;
-          if constexpr (std::is_same_v<T, double>) value = detail::format_number(*ref);
-          else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
-          else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
-          else if constexpr (std::is_same_v<T, std::string>) value = "\"" + *ref + "\"";
-          else {
-            value = "[";
-            for (std::size_t i = 0; i < ref->size(); ++i) value += (i ? ", " : "") + detail::format_number((*ref)[i]);
-            value += "]";
-          }
-        },
-        f.ref);
+    const std::string value = detail::format_value(f, [](const std::string& v) { return "\"" + v + "\""; });
     std::string range = detail::range_text(f);
     out << "| `" << f.section << "." << f.key << "` | `" << value << "` | " << f.unit << " | " << range << " | " << f.doc
         << " |\n";

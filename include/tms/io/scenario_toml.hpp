@@ -188,24 +188,11 @@ inline std::string scenario_to_toml(const Scenario& sc) {
       out << "\n[" << f.section << "]\n";
       current = f.section;
     }
-    std::string value;
-    std::visit(
-        [&](auto* ref) {
-          using T = std::remove_pointer_t<decltype(ref)>;
-          if constexpr (std::is_same_v<T, double>) value = detail::format_number(*ref);
-          else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
-          else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
-          else if constexpr (std::is_same_v<T, std::string>) {
-            std::ostringstream q;
-            q << toml::value<std::string>(*ref);  // TOML quoting and escapes
-            value = q.str();
-          } else {
-            value = "[";
-            for (std::size_t i = 0; i < ref->size(); ++i) value += (i ? ", " : "") + detail::format_number((*ref)[i]);
-            value += "]";
-          }
-        },
-        f.ref);
+    const std::string value = detail::format_value(f, [](const std::string& v) {
+      std::ostringstream q;
+      q << toml::value<std::string>(v);  // TOML quoting and escapes
+      return q.str();
+    });
     std::string line = std::string(f.key) + " = " + value;
     if (line.size() < 40) line.resize(40, ' ');
     out << line << " # " << (*f.unit ? std::string("[") + f.unit + "] " : std::string()) << f.doc << "\n";
