@@ -44,4 +44,22 @@ void time_steps(benchmark::State& state, Sim& sim, std::size_t steps = 10) {
       static_cast<double>(steps) * static_cast<double>(sim.size()) * static_cast<double>(state.iterations()) / seconds);
 }
 
+// Times one call of `once` (a kernel of `sim`) per iteration, around a backend fence.
+template <class Sim, class F>
+void time_repeated(benchmark::State& state, Sim& sim, F&& once) {
+  once();
+  tms::fence(sim.backend());
+  double seconds = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    once();
+    tms::fence(sim.backend());
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    state.SetIterationTime(dt);
+    seconds += dt;
+  }
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(sim.size()) * static_cast<double>(state.iterations()) / seconds);
+}
+
 }  // namespace tms::bench

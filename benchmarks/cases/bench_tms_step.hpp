@@ -1,8 +1,14 @@
-// BM_TmsStep_TmsContact/N/threads: one full TMS step on a packed bed: the TMS contact law with regime
-// switching (Hertz-Mindlin, sintering, sintering plus repulsion; implicit sintering viscosity) plus
-// conduction through every contact with the alumina correlations, dt = 1e-3 s, S_m = 1.8e19.
+// The full TMS step on a packed bed, whole and by kernel (issue 7's per-kernel breakdown):
+//   BM_TmsStep_TmsContactGather/N/threads, BM_TmsStep_TmsContactFused/N/threads: one full step with each
+//     schedule (tms/core/schedule.hpp): the TMS contact law with regime switching (Hertz-Mindlin,
+//     sintering, sintering plus repulsion; implicit sintering viscosity) plus conduction through every
+//     contact with the alumina correlations, dt = 1e-3 s, S_m = 1.8e19;
+//   BM_RebuildCheck_VerletList: the largest-displacement reduction that decides a rebuild (every step);
+//   BM_PairPass_TmsContact, BM_GatherPass_Leapfrog: the two passes of the gather schedule;
+//   BM_FusedPass_TmsContact: the one pass of the fused schedule.
 // The temperature rises linearly with height from T_min - 30 K to T_min + 30 K, so the bed holds
 // contacts of every regime and conduction moves the T_min front (contacts switch during the run).
+// N <= 100000: the shared beds; larger N (the paper's 1.16M): a generated green body.
 // Counter particle_steps_per_s = N x steps / wall time, timed around a backend fence. threads: OpenMP
 // threads (0 for the CUDA backend: the GPU).
 #pragma once
@@ -16,6 +22,7 @@
 #include "bench_common.hpp"
 #include "tms/contact/tms_law.hpp"
 #include "tms/sample/packing.hpp"
+#include "tms/core/schedule.hpp"
 #include "tms/core/simulation.hpp"
 #include "tms/thermal/conduction.hpp"
 #include "tms/thermal/heat_model.hpp"
@@ -23,13 +30,14 @@
 
 namespace tms_bench_sintering {
 
-template <class B>
+enum class Phase { step, rebuild_check, pair_pass, gather_pass, fused_pass };
+
+template <class B, class Schedule, Phase phase>
 void tms_step(benchmark::State& state) {
   using Law = tms::TmsContact<>;
   using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
-  // The shared beds for 20k and 100k; larger sizes (the paper's 1.16M) are generated green bodies.
   tms::ParticleSet bed;
   if (n <= 100000) {
     bed = tms::bench::packed_bed(n);
@@ -52,11 +60,25 @@ void tms_step(benchmark::State& state) {
   config.time_step = 1e-3;
   config.mass_scale = 1.8e19;
   const B backend = tms::bench::backend_with<B>(threads);
-  tms::Simulation<B, Law, Heat> sim(backend, bed, law, heat, config);
-  tms::bench::time_steps(state, sim, 1);
+  using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule>;
+  Sim sim(backend, bed, law, heat, config);
+  if constexpr (phase == Phase::step) {
+    tms::bench::time_steps(state, sim, 1);
+  } else {
+    sim.run(3);  // warm: first kernels, regimes decided
+    auto once = [&] {
+      if constexpr (phase == Phase::rebuild_check)
+        benchmark::DoNotOptimize(sim.neighbor_list().needs_rebuild(sim.backend(), tms::raw(sim.arrays().position), n));
+      else if constexpr (phase == Phase::pair_pass) sim.pair_kernel();
+      else if constexpr (phase == Phase::gather_pass) sim.particle_kernel();
+      else sim.fused_kernel();
+    };
+    tms::bench::time_repeated(state, sim, once);
+  }
   const tms::RegimeCounts regimes = tms::count_regimes(sim.contacts());
   state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
   state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
+  state.SetLabel(std::string("schedule=") + Schedule::name);
 }
 
 }  // namespace tms_bench_sintering
@@ -64,14 +86,24 @@ void tms_step(benchmark::State& state) {
 #if defined(TMS_BENCH_BACKEND)
 namespace tms_bench_sintering {
 inline const bool registered = [] {
-  benchmark::internal::Benchmark* b =
-      benchmark::RegisterBenchmark("BM_TmsStep_TmsContact", &tms_step<TMS_BENCH_BACKEND>);
+  using B = TMS_BENCH_BACKEND;
+  using tms::FusedSchedule;
+  using tms::GatherSchedule;
+  auto add = [](const char* name, auto fn) {
+    benchmark::internal::Benchmark* b = benchmark::RegisterBenchmark(name, fn);
 #if defined(__CUDACC__)
-  b->Args({100000, 0})->Args({1160000, 0});
+    b->Args({100000, 0})->Args({1160000, 0});
 #else
-  b->Args({100000, 1})->Args({100000, 2});
+    b->Args({100000, 1})->Args({100000, 2});
 #endif
-  b->UseManualTime()->Unit(benchmark::kMillisecond);
+    b->UseManualTime()->Unit(benchmark::kMillisecond);
+  };
+  add("BM_TmsStep_TmsContactGather", &tms_step<B, GatherSchedule, Phase::step>);
+  add("BM_TmsStep_TmsContactFused", &tms_step<B, FusedSchedule, Phase::step>);
+  add("BM_RebuildCheck_VerletList", &tms_step<B, GatherSchedule, Phase::rebuild_check>);
+  add("BM_PairPass_TmsContact", &tms_step<B, GatherSchedule, Phase::pair_pass>);
+  add("BM_GatherPass_Leapfrog", &tms_step<B, GatherSchedule, Phase::gather_pass>);
+  add("BM_FusedPass_TmsContact", &tms_step<B, FusedSchedule, Phase::fused_pass>);
   return true;
 }();
 }  // namespace tms_bench_sintering

@@ -1,12 +1,15 @@
-// tms/core/simulation.hpp: Simulation<Backend, ContactLaw, Heat, Integrator, Search>, the loop
-// template that runs any composition of policies (HOOMD's PotentialPair<Evaluator> is the model).
+// tms/core/simulation.hpp: Simulation<Backend, ContactLaw, Heat, Integrator, Search, Schedule>, the
+// loop template that runs any composition of policies (HOOMD's PotentialPair<Evaluator> is the model).
 //
 // One step, all on the backend:
 //   1. (when the largest displacement exceeds skin/2) rebuild the half Verlet list and carry every
 //      contact's state over, keyed by the pair;
-//   2. pair kernel: geometry, contact law, pair heat mechanisms; results stored per pair;
-//   3. particle kernel: gather the pair results in a fixed order (no atomics: bit-identical runs),
-//      add surface heat, integrate translation, rotation and temperature.
+//   2. every listed pair: geometry, contact law, pair heat mechanisms (evaluate_pair);
+//   3. every particle: its pairs' actions summed in a fixed order (no atomics: bit-identical runs;
+//      add_pair), surface heat, translation, rotation and temperature integrated (finish_particle).
+// The Schedule policy (tms/core/schedule.hpp) decides how 2 and 3 are laid out: GatherSchedule runs
+// them as two passes with the pair results stored in between; FusedSchedule runs one pass over
+// particles that evaluates each pair from both sides and stores nothing per pair.
 // A guard checks for NaN/Inf and for particles that move too far in one step, and stops the run with a
 // message naming the step, the particle and what to change.
 #pragma once
@@ -19,6 +22,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "tms/concepts.hpp"
@@ -26,6 +30,7 @@
 #include "tms/core/integrator.hpp"
 #include "tms/core/particle_arrays.hpp"
 #include "tms/core/particles.hpp"
+#include "tms/core/schedule.hpp"
 #include "tms/neighbor/verlet_list.hpp"
 #include "tms/thermal/heat_model.hpp"
 
@@ -84,7 +89,8 @@ concept NeighborSearch = Backend<B> && requires { typename S::template list<B>; 
       { l.view() } -> std::convertible_to<PairListView>;
     };
 
-template <class B, class Law, class Heat = NoHeat, class Integ = Leapfrog, class Search = VerletSearch>
+template <class B, class Law, class Heat = NoHeat, class Integ = Leapfrog, class Search = VerletSearch,
+          class Schedule = default_schedule_t<B>>
 class Simulation {
   static_assert(Backend<B>, "a backend must name its storage (template <class T> using vector) and a name");
   static_assert(ContactLaw<Law>,
@@ -95,6 +101,7 @@ class Simulation {
   static_assert(Integrator<Integ>, "an integrator must provide moves_particles and advance<Implicit>(ParticleUpdate, x, v, w)");
   static_assert(NeighborSearch<Search, B>,
                 "a neighbour search must provide list<B> with build, needs_rebuild, match_previous and view");
+  static_assert(PairSchedule<Schedule>, "a schedule must provide `fused` and `name` (tms::GatherSchedule or tms::FusedSchedule)");
 
  public:
   using backend_type = B;
@@ -102,6 +109,7 @@ class Simulation {
   using heat_type = Heat;
   using state_type = typename Law::State;
   using list_type = typename Search::template list<B>;
+  using schedule_type = Schedule;
   template <class T>
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = has_implicit_damping<Law>();
@@ -175,8 +183,12 @@ class Simulation {
     if (environment_) environment_temperature_ = environment_(time_);
     if constexpr (Integ::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
-    pair_kernel();
-    particle_kernel();
+    if constexpr (Schedule::fused) {
+      fused_kernel();
+    } else {
+      pair_kernel();
+      particle_kernel();
+    }
     time_ += config_.time_step;
     ++steps_;
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -353,14 +365,12 @@ class Simulation {
   }
 
   void resize_pair_arrays(std::size_t np) {
-    pair_force_.resize(np);
-    pair_torque_.resize(np);
-    pair_heat_.resize(np);
-    pair_half_overlap_.resize(np);
-    if constexpr (implicit) {
-      pair_normal_.resize(np);
-      pair_damping_.resize(2 * np);
+    if constexpr (Schedule::fused) {
+      state_next_.resize(np);
+      active_next_.resize(np);
+      return;
     }
+    pair_action_.resize(np);
   }
 
   // Builds the list; carries contact state over by pair. At the start, every touching pair gets
@@ -407,6 +417,105 @@ class Simulation {
       if (!at_start && config_.check_heat_stability) check_heat_step();
   }
 
+  // What one touching pair does this step, as both schedules sum it (and the gather schedule stores
+  // per pair, as one record: the gather's scattered reads of the transposed row touch two cache lines,
+  // not one per field).
+  struct PairActionExplicit {
+    Vec3 force;               // on j [N] (i gets the opposite)
+    Vec3 torque_direction;    // n x F_t [N]: each particle's torque is -(R - delta/2) times this
+    double half_overlap = 0;  // delta / 2 [m]
+    double heat = 0;          // heat flow from i to j [W]
+  };
+  struct PairActionImplicit : PairActionExplicit {
+    double normal_damping = 0, tangential_damping = 0;  // implicit dashpot c_n, c_t [kg/s]
+    Vec3 normal;                                         // n, from i to j
+  };
+  using PairAction = std::conditional_t<implicit, PairActionImplicit, PairActionExplicit>;
+
+  // Evaluates listed pair (i, j) with its state s (active: s holds a contact's history); returns false
+  // when the pair does not touch (nothing acts, s is left alone).
+  static TMS_HD TMS_INLINE bool evaluate_pair(const typename Law::Params& law, const typename Heat::Params& h,
+                                              const ParticleView& p, int i, int j, double dt, bool active,
+                                              state_type& s, PairAction& a) {
+    ContactGeometry g;
+    make_geometry(p, i, j, dt, g);
+    if constexpr (implicit) a.normal = g.normal;
+    if (!(g.overlap > 0)) return false;
+    if (!active) s = Law::initial_state(law, g, false);
+    const ContactForce f = Law::eval(law, g, s);
+    a.force = f.force;
+    a.torque_direction = cross(g.normal, f.tangential);
+    a.half_overlap = 0.5 * g.overlap;
+    if constexpr (Heat::has_pair_mechanisms) a.heat = Heat::pair_heat(h, g);
+    if constexpr (implicit) {
+      a.normal_damping = f.normal_damping;
+      a.tangential_damping = f.tangential_damping;
+    }
+    return true;
+  }
+
+  // A particle's sums over its pairs.
+  struct ParticleSums {
+    Vec3 force, torque;
+    double heat = 0;  // [W]
+    Sym3 damping{};   // sum_j C_ij [kg/s]
+    Vec3 damping_rhs; // sum_j C_ij v_j [N]
+  };
+
+  // Adds pair action a to particle `self` of radius R (is_first: self is the pair's i); `other` is the
+  // pair's other particle, whose velocity the implicit dashpot reads.
+  static TMS_HD TMS_INLINE void add_pair(ParticleSums& sum, bool is_first, double R, const PairAction& a,
+                                         const Vec3* velocity, int other) {
+    (void)velocity;
+    (void)other;
+    if (is_first) sum.force -= a.force;
+    else sum.force += a.force;
+    sum.torque -= (R - a.half_overlap) * a.torque_direction;  // (a_i n) x (-F_t) and (-a_j n) x F_t
+    if constexpr (Heat::has_pair_mechanisms) {
+      if (is_first) sum.heat += a.heat;
+      else sum.heat -= a.heat;
+    }
+    if constexpr (implicit) {
+      if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic and open pairs add nothing
+        const Sym3 c = Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
+        sum.damping += c;
+        sum.damping_rhs += c * velocity[other];
+      }
+    }
+  }
+
+  // Surface heat, eq. 11, and the integrator for particle i: writes force, torque and heat flow in
+  // place and returns the new position, velocity, spin, temperature and conductivity.
+  struct ParticleNext {
+    Vec3 x, v, w;
+    double T, kappa;
+  };
+  static TMS_HD TMS_INLINE ParticleNext finish_particle(const ParticleView& p, int i, ParticleSums& sum,
+                                                        const typename Heat::Params& h, double T_env, double dt) {
+    (void)h;
+    (void)T_env;
+    const double R = p.radius[i];
+    const unsigned fl = p.flags[i];
+    ParticleNext out{p.position[i], p.velocity[i], p.angular_velocity[i], p.temperature[i], p.conductivity[i]};
+    if constexpr (Heat::enabled) {
+      if constexpr (Heat::has_particle_mechanisms)
+        sum.heat += Heat::particle_heat(h, SurfaceContext{R, out.T, T_env, fl});
+      const double T = out.T;
+      out.T = T + dt * sum.heat / (p.thermal_mass[i] * Heat::heat_capacity(h, T));  // eq. 11
+      out.kappa = Heat::conductivity(h, out.T);
+    }
+    p.force[i] = sum.force;
+    p.torque[i] = sum.torque;
+    p.heat_flow[i] = sum.heat;
+    if (!(fl & flag::fixed)) {
+      const ParticleUpdate u{dt, p.mass[i], 0.4 * p.mass[i] * R * R, sum.force, sum.torque, sum.damping,
+                             sum.damping_rhs};
+      Integ::template advance<implicit>(u, out.x, out.v, out.w);
+    }
+    return out;
+  }
+
+  // GatherSchedule, pass 1: every listed pair once; results stored per pair.
   void pair_kernel() {
     const ParticleView p = particles_.view();
     const PairListView l = list_.view();
@@ -415,47 +524,18 @@ class Simulation {
     const double dt = config_.time_step;
     state_type* st = raw(state_);
     unsigned char* act = raw(active_);
-    Vec3* pf = raw(pair_force_);
-    Vec3* pt = raw(pair_torque_);
-    double* ph = raw(pair_heat_);
-    double* pa = raw(pair_half_overlap_);
-    Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
-    double* pd = implicit ? raw(pair_damping_) : nullptr;
+    PairAction* out = raw(pair_action_);
     parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
-      (void)pn;  // nvcc: capture before use inside if constexpr
-      (void)pd;
-      (void)h;
-      ContactGeometry g;
-      make_geometry(p, l.first[k], l.second[k], dt, g);
-      if (!(g.overlap > 0)) {
-        act[k] = 0;
-        pf[k] = Vec3{};
-        pt[k] = Vec3{};
-        ph[k] = 0.0;
-        pa[k] = 0.0;
-        if constexpr (implicit) {
-          pd[2 * k] = 0.0;
-          pd[2 * k + 1] = 0.0;
-          pn[k] = g.normal;
-        }
-        return;
-      }
-      state_type s = act[k] ? st[k] : Law::initial_state(law, g, false);
-      const ContactForce f = Law::eval(law, g, s);
-      st[k] = s;
-      act[k] = 1;
-      pf[k] = f.force;
-      pt[k] = cross(g.normal, f.tangential);
-      pa[k] = 0.5 * g.overlap;
-      if constexpr (Heat::has_pair_mechanisms) ph[k] = Heat::pair_heat(h, g);
-      if constexpr (implicit) {
-        pd[2 * k] = f.normal_damping;
-        pd[2 * k + 1] = f.tangential_damping;
-        pn[k] = g.normal;
-      }
+      PairAction a;
+      state_type s = st[k];
+      const bool touching = evaluate_pair(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a);
+      if (touching) st[k] = s;
+      act[k] = touching ? 1 : 0;
+      out[k] = a;
     });
   }
 
+  // GatherSchedule, pass 2: every particle gathers its stored pair results and is integrated.
   void particle_kernel() {
     const ParticleView p = particles_.view();
     const PairListView l = list_.view();
@@ -463,76 +543,106 @@ class Simulation {
     const double dt = config_.time_step;
     const Vec3 gravity = config_.gravity;
     const double T_env = environment_temperature_;
-    const Vec3* pf = raw(pair_force_);
-    const Vec3* pt = raw(pair_torque_);
-    const double* ph = raw(pair_heat_);
-    const double* pa = raw(pair_half_overlap_);
-    const Vec3* pn = implicit ? raw(pair_normal_) : nullptr;
-    const double* pd = implicit ? raw(pair_damping_) : nullptr;
+    const PairAction* stored = raw(pair_action_);
     // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
     if constexpr (implicit) velocity_next_.resize(p.size);
     Vec3* v_next = implicit ? raw(velocity_next_) : nullptr;
     parallel_for(backend_, p.size, TMS_LAMBDA(std::size_t ii) {
-      (void)pn;  // nvcc: capture before use inside if constexpr
-      (void)pd;
-      (void)h;
-      (void)ph;
-      (void)T_env;
-      (void)v_next;
+      (void)v_next;  // nvcc: capture before use inside if constexpr
       const int i = static_cast<int>(ii);
       const double R = p.radius[i];
-      const double dt_ = dt;
-      Vec3 F = p.mass[i] * gravity, tau{};
-      double Q = 0.0;
-      Sym3 C{};
-      Vec3 Cv{};
-      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {  // i is `first`: receives the opposite
-        F -= pf[k];
-        tau -= (R - pa[k]) * pt[k];  // torque (a_i n) x (-F_t), arm a_i = R_i - delta/2
-        if constexpr (Heat::has_pair_mechanisms) Q += ph[k];
-        if constexpr (implicit) {
-          if (pd[2 * k] != 0.0 || pd[2 * k + 1] != 0.0) {  // elastic and open pairs add nothing
-            const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
-            C += c;
-            Cv += c * p.velocity[l.second[k]];
-          }
-        }
-      }
+      ParticleSums sum;
+      sum.force = p.mass[i] * gravity;
+      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k)  // i is `first`: receives the opposite
+        add_pair(sum, true, R, stored[k], p.velocity, l.second[k]);
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
         const int k = l.reverse_pairs[r];
-        F += pf[k];
-        tau -= (R - pa[k]) * pt[k];  // torque (-a_j n) x F_t
-        if constexpr (Heat::has_pair_mechanisms) Q -= ph[k];
-        if constexpr (implicit) {
-          if (pd[2 * k] != 0.0 || pd[2 * k + 1] != 0.0) {
-            const Sym3 c = Sym3::dashpot(pn[k], pd[2 * k], pd[2 * k + 1]);
-            C += c;
-            Cv += c * p.velocity[l.first[k]];
-          }
-        }
+        add_pair(sum, false, R, stored[k], p.velocity, l.first[k]);
       }
-      const unsigned fl = p.flags[i];
+      const ParticleNext nx = finish_particle(p, i, sum, h, T_env, dt);
+      p.position[i] = nx.x;
+      p.angular_velocity[i] = nx.w;
+      if constexpr (implicit) v_next[i] = nx.v;
+      else p.velocity[i] = nx.v;
       if constexpr (Heat::enabled) {
-        if constexpr (Heat::has_particle_mechanisms) Q += Heat::particle_heat(h, SurfaceContext{R, p.temperature[i], T_env, fl});
-        const double T = p.temperature[i];
-        const double Tn = T + dt_ * Q / (p.thermal_mass[i] * Heat::heat_capacity(h, T));  // eq. 11
-        p.temperature[i] = Tn;
-        p.conductivity[i] = Heat::conductivity(h, Tn);
+        p.temperature[i] = nx.T;
+        p.conductivity[i] = nx.kappa;
       }
-      p.force[i] = F;
-      p.torque[i] = tau;
-      p.heat_flow[i] = Q;
-      Vec3 x = p.position[i], v = p.velocity[i], w = p.angular_velocity[i];
-      if (!(fl & flag::fixed)) {
-        const ParticleUpdate u{dt_, p.mass[i], 0.4 * p.mass[i] * R * R, F, tau, C, Cv};
-        Integ::template advance<implicit>(u, x, v, w);
-      }
-      p.position[i] = x;
-      p.angular_velocity[i] = w;
-      if constexpr (implicit) v_next[i] = v;
-      else p.velocity[i] = v;
     });
     if constexpr (implicit) particles_.velocity.swap(velocity_next_);
+  }
+
+  // FusedSchedule: one pass over particles. Particle i walks its row (i is `first`, and the owner that
+  // writes the pair's new state) and then its transposed row (i is `second`), evaluating each pair from
+  // the old state; the new particle state goes to second buffers, swapped in afterwards, because the
+  // neighbours read the old one.
+  void fused_kernel() {
+    const std::size_t n = particles_.size();
+    const ParticleView p = particles_.view();
+    const PairListView l = list_.view();
+    const typename Law::Params law = law_;
+    const typename Heat::Params h = heat_;
+    const double dt = config_.time_step;
+    const Vec3 gravity = config_.gravity;
+    const double T_env = environment_temperature_;
+    const state_type* st = raw(state_);
+    const unsigned char* act = raw(active_);
+    state_type* st_next = raw(state_next_);
+    unsigned char* act_next = raw(active_next_);
+    position_next_.resize(n);
+    velocity_next_.resize(n);
+    spin_next_.resize(n);
+    Vec3* x_next = raw(position_next_);
+    Vec3* v_next = raw(velocity_next_);
+    Vec3* w_next = raw(spin_next_);
+    if constexpr (Heat::enabled) {
+      temperature_next_.resize(n);
+      conductivity_next_.resize(n);
+    }
+    double* T_next = Heat::enabled ? raw(temperature_next_) : nullptr;
+    double* kappa_next = Heat::enabled ? raw(conductivity_next_) : nullptr;
+    parallel_for(backend_, n, TMS_LAMBDA(std::size_t ii) {
+      (void)T_next;  // nvcc: capture before use inside if constexpr
+      (void)kappa_next;
+      const int i = static_cast<int>(ii);
+      const double R = p.radius[i];
+      ParticleSums sum;
+      sum.force = p.mass[i] * gravity;
+      const int row = l.offsets[i], own = l.offsets[i + 1] - row;
+      const int rrow = l.reverse_offsets[i], total = own + (l.reverse_offsets[i + 1] - rrow);
+      // One loop and one copy of the pair code for both rows, so both sides of a pair are evaluated
+      // by identical instructions (exactly opposite forces).
+      for (int t = 0; t < total; ++t) {
+        const bool is_first = t < own;
+        const int k = is_first ? row + t : l.reverse_pairs[rrow + t - own];
+        const int a_i = l.first[k], a_j = l.second[k];
+        PairAction a;
+        state_type s = st[k];
+        const bool touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
+        if (is_first) {
+          st_next[k] = s;
+          act_next[k] = touching ? 1 : 0;
+        }
+        if (touching) add_pair(sum, is_first, R, a, p.velocity, is_first ? a_j : a_i);
+      }
+      const ParticleNext nx = finish_particle(p, i, sum, h, T_env, dt);
+      x_next[i] = nx.x;
+      v_next[i] = nx.v;
+      w_next[i] = nx.w;
+      if constexpr (Heat::enabled) {
+        T_next[i] = nx.T;
+        kappa_next[i] = nx.kappa;
+      }
+    });
+    particles_.position.swap(position_next_);
+    particles_.velocity.swap(velocity_next_);
+    particles_.angular_velocity.swap(spin_next_);
+    if constexpr (Heat::enabled) {
+      particles_.temperature.swap(temperature_next_);
+      particles_.conductivity.swap(conductivity_next_);
+    }
+    state_.swap(state_next_);
+    active_.swap(active_next_);
   }
 
   // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step,
@@ -590,8 +700,13 @@ class Simulation {
   vec<state_type> state_;
   vec<unsigned char> active_;
   vec<int> map_;
-  vec<Vec3> pair_force_, pair_torque_, pair_normal_, velocity_next_;
-  vec<double> pair_heat_, pair_half_overlap_, pair_damping_;
+  vec<PairAction> pair_action_;  // GatherSchedule: each listed pair's action of this step
+  vec<Vec3> velocity_next_;
+  // FusedSchedule's second buffers (the new particle and contact state of a step)
+  vec<Vec3> position_next_, spin_next_;
+  vec<double> temperature_next_, conductivity_next_;
+  vec<state_type> state_next_;
+  vec<unsigned char> active_next_;
   double time_ = 0.0, environment_temperature_ = 298.15;
   std::size_t steps_ = 0;
   std::function<double(double)> environment_;

@@ -24,6 +24,7 @@
 #include <thrust/transform_reduce.h>
 
 #include "tms/config.hpp"
+#include "tms/core/schedule.hpp"
 
 namespace tms {
 
@@ -35,6 +36,8 @@ struct Cuda {
 #endif
   template <class T>
   using vector = thrust::device_vector<T>;
+  // Memory bandwidth bounds a GPU step: evaluate each pair twice rather than store and re-read it.
+  using schedule = FusedSchedule;
 };
 
 template <class T>

@@ -1,0 +1,168 @@
+// The two step schedules (tms/core/schedule.hpp) against each other on every backend: GatherSchedule
+// evaluates each pair once and gathers stored results; FusedSchedule evaluates each pair from both
+// sides in one pass over particles. Same physics, same summation order: bit-identical where one
+// compiler builds both (the host), within 1e-12 on the GPU (nvcc contracts the two kernels' arithmetic
+// into FMAs independently). Also: the fused pass gives exactly opposite pair forces (Newton's third law
+// to the last bit on the host), and a fused run is bit-identical when repeated.
+#pragma once
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <tms/backend/openmp.hpp>
+#include <tms/tms.hpp>
+
+#include "tms/sample/outer_layer.hpp"
+#include "tms/sample/packing.hpp"
+#include "tms/thermal/conduction.hpp"
+#include "tms/thermal/convection.hpp"
+#include "tms/thermal/properties.hpp"
+#include "tms/thermal/radiation.hpp"
+
+namespace tms_test_schedule {
+
+#if defined(__CUDACC__)
+constexpr double tolerance = 1e-12;  // relative; the two kernels may contract FMAs differently
+#else
+constexpr double tolerance = 0.0;    // bit for bit
+#endif
+
+// Largest relative difference between two runs' particles (positions, velocities, spins, temperatures).
+inline double difference(const tms::ParticleSet& a, const tms::ParticleSet& b) {
+  double worst = 0;
+  auto rel = [&](const tms::Vec3& x, const tms::Vec3& y) {
+    worst = std::max(worst, tms::norm(x - y) / (tms::norm(y) + 1e-300));
+  };
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    rel(a.position[i], b.position[i]);
+    rel(a.velocity[i], b.velocity[i]);
+    rel(a.angular_velocity[i], b.angular_velocity[i]);
+    worst = std::max(worst, std::abs(a.temperature[i] - b.temperature[i]) / b.temperature[i]);
+  }
+  return worst;
+}
+
+// A small green body (about 700 particles) held across the regime switch: the lower half is below
+// T_min (elastic contacts), the upper half above (sintering, implicit viscosity), the outer layer
+// flagged for radiation and convection.
+template <class B>
+tms::ParticleSet green_body_across_t_min(double T_min) {
+  tms::PackingSpec spec;
+  spec.packing_fraction = 0.58;  // loose enough to relax quickly in so small a container
+  spec.container = tms::cylinder_for(700, spec.radius, spec.packing_fraction);
+  spec.seed = 5;
+  tms::ParticleSet ps = tms::generate_packing(B{}, spec);
+  const tms::Cylinder c = tms::bounding_cylinder(ps);
+  tms::mark_outer_layer(ps, c, spec.radius);
+  ps.complete();
+  const double z_lo = c.centre.z - 0.5 * c.height;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    ps.temperature[i] = T_min - 40.0 + 80.0 * (ps.position[i].z - z_lo) / c.height;
+  return ps;
+}
+
+}  // namespace tms_test_schedule
+
+TEST_CASE_TEMPLATE("Schedule: gather and fused steps agree (Hertz-Mindlin cloud with gravity and rebuilds)", B,
+                   TMS_TEST_BACKENDS) {
+  using namespace tms_test_schedule;
+  const auto ps = tms_test::random_cloud(400, 1e-4, 31, 0.3);
+  const auto law = tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5);
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 2e-7;
+  cfg.gravity = {0, 0, -9.81e4};
+  cfg.skin = 0.05e-4;  // small skin: many rebuilds, state carried across each
+  using Law = tms::HertzMindlin;
+  tms::Simulation<B, Law, tms::NoHeat, tms::Leapfrog, tms::VerletSearch, tms::GatherSchedule> gather(B{}, ps, law, {}, cfg);
+  tms::Simulation<B, Law, tms::NoHeat, tms::Leapfrog, tms::VerletSearch, tms::FusedSchedule> fused(B{}, ps, law, {}, cfg);
+  gather.run(800);
+  fused.run(800);
+  CHECK(fused.neighbor_builds() > 3);
+  CHECK(fused.neighbor_builds() == gather.neighbor_builds());
+  const double worst = difference(fused.particles(), gather.particles());
+  MESSAGE("backend " << std::string(B::name) << ": fused vs gather, largest relative difference " << worst);
+  CHECK(worst <= tolerance);
+  // Contact states (tangential springs) carried the same way.
+  const auto cg = gather.contacts(), cf = fused.contacts();
+  REQUIRE(cg.size() == cf.size());
+  double spring = 0;
+  for (std::size_t k = 0; k < cg.size(); ++k) {
+    CHECK(cg[k].active == cf[k].active);
+    spring = std::max(spring, tms::norm(cg[k].state.tangential_spring - cf[k].state.tangential_spring) /
+                                  (tms::norm(cg[k].state.tangential_spring) + 1e-30));
+  }
+  CHECK(spring <= (tolerance > 0 ? 1e-9 : 0.0));
+}
+
+TEST_CASE_TEMPLATE("Schedule: gather and fused steps agree on a TMS firing across T_min with all heat mechanisms", B,
+                   TMS_TEST_BACKENDS) {
+  using namespace tms_test_schedule;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
+  const Law::Params law = Law::make();
+  const tms::ParticleSet ps = green_body_across_t_min<B>(law.selector.minimum_temperature);
+  Heat::Params heat;
+  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // the paper's 22 um sample (MODEL.md 5)
+  heat.mechanism<tms::Radiation>().area_scaling = 1.1e-3;
+  heat.mechanism<tms::Convection>().area_scaling = 1.1e-3;
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  cfg.environment_temperature = law.selector.minimum_temperature;  // the regime boundary stays inside
+  using Gather = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, tms::GatherSchedule>;
+  using Fused = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, tms::FusedSchedule>;
+  Gather gather(B{}, ps, law, heat, cfg);
+  Fused fused(B{}, ps, law, heat, cfg);
+  gather.run(600);
+  fused.run(600);
+  const tms::RegimeCounts regimes = tms::count_regimes(fused.contacts());
+  MESSAGE("regimes after 600 steps: " << regimes.elastic << " elastic, " << regimes.sintering << " sintering, " << regimes.sintering_repulsion << " with repulsion");
+  CHECK(regimes.elastic > 100);  // both regimes are exercised
+  CHECK(regimes.sintering + regimes.sintering_repulsion > 100);
+  const double worst = difference(fused.particles(), gather.particles());
+  MESSAGE("backend " << std::string(B::name) << ": TMS firing, fused vs gather, largest relative difference " << worst);
+  CHECK(worst <= tolerance);
+  // The last step's heat flow per particle (conduction summed over pairs plus surface heat).
+  const auto a = tms::to_host(fused.backend(), fused.arrays().heat_flow);
+  const auto b = tms::to_host(gather.backend(), gather.arrays().heat_flow);
+  double q = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) q = std::max(q, std::abs(a[i] - b[i]) / (std::abs(b[i]) + 1e-30));
+  CHECK(q <= (tolerance > 0 ? 1e-9 : 0.0));
+}
+
+TEST_CASE_TEMPLATE("Schedule: the fused pass gives exactly opposite pair forces", B, TMS_TEST_BACKENDS) {
+  // Two particles only, no gravity: each evaluates the one pair from its side; the forces must cancel.
+  const double R = 1e-4;
+  tms::ParticleSet ps;
+  ps.add({0, 0, 0}, R, {0.3, -0.1, 0.2}, {100, -50, 20});
+  ps.add({1.905 * R, 0.05 * R, -0.03 * R}, 0.9 * R, {-0.2, 0.4, 0.1}, {-30, 70, 10});
+  const auto law = tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5);
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 1e-7;
+  tms::Simulation<B, tms::HertzMindlin, tms::NoHeat, tms::Leapfrog, tms::VerletSearch, tms::FusedSchedule> sim(
+      B{}, ps, law, {}, cfg);
+  int touching = 0;  // they start 0.006 R apart, closing at 0.5 m/s: in contact after about 12 steps
+  for (int s = 0; s < 60; ++s) {
+    sim.step();
+    const auto f = tms::to_host(sim.backend(), sim.arrays().force);
+    if (tms::norm(f[0]) > 0) ++touching;
+    CHECK(f[0].x == -f[1].x);
+    CHECK(f[0].y == -f[1].y);
+    CHECK(f[0].z == -f[1].z);
+  }
+  CHECK(touching > 10);
+}
+
+TEST_CASE("Schedule: each backend names its default schedule") {
+  static_assert(std::same_as<tms::default_schedule_t<tms::OpenMP>, tms::GatherSchedule>);
+  static_assert(tms::PairSchedule<tms::FusedSchedule> && tms::PairSchedule<tms::GatherSchedule>);
+  static_assert(!tms::PairSchedule<int>);
+  using HostSim = tms::Simulation<tms::OpenMP, tms::HertzMindlin>;
+  CHECK(std::string(HostSim::schedule_type::name) == "gather");
+}
