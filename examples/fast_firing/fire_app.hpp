@@ -29,6 +29,7 @@
 
 #include <tms/backend/openmp.hpp>
 #include <tms/tms.hpp>
+#include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
 #include <tms/analysis/profiles.hpp>
@@ -355,13 +356,14 @@ struct RunState {
   }
 };
 
-template <class Records>
-Observation observe(const tms::ParticleSet& p, const Records& recs, const RunState& st, double time, double furnace,
-                    double R0, double kinetic) {
+// One series row. The contact observables are reduced on the simulation's backend (contact_sums.hpp):
+// a series row at a million particles must not download the contact list.
+template <class Sim>
+Observation observe(const Sim& sim, const tms::ParticleSet& p, const RunState& st, double time, double furnace, double R0) {
   Observation o;
   o.time = time;
   o.furnace = furnace;
-  o.kinetic = kinetic;
+  o.kinetic = sim.kinetic_energy();
   o.dims = tms::sample_dimensions(p);
   o.centre = tms::probe_average(p, p.temperature, o.dims.centre, 2.0 * R0);
   if (!std::isfinite(o.centre)) {  // no particle near the centre (a pore there): the nearest one
@@ -378,16 +380,18 @@ Observation observe(const tms::ParticleSet& p, const Records& recs, const RunSta
   }
   o.mean = ts / ws;
   o.surface = no ? so / static_cast<double>(no) : o.mean;
-  const tms::NeckStatistics ns = tms::neck_statistics(p, recs);
+  const tms::ContactSums cs = tms::contact_sums(sim);
+  const tms::NeckStatistics ns = cs.necks();
   o.coordination = ns.mean_coordination;
   o.neck_ratio = ns.mean_neck_ratio;
   o.density_bulk = tms::bulk_relative_density(st.initial_density, st.initial.volume, o.dims.volume);
   o.density_neck = tms::neck_relative_density(st.initial_density, ns.mean_neck_ratio_squared);
-  o.density_local = tms::local_solid_fraction(p, recs, o.dims.centre, 0.25 * o.dims.diameter);
+  const double probe = 0.25 * o.dims.diameter;
+  o.density_local = tms::local_solid_fraction(p, tms::probe_lens_volume(sim, o.dims.centre, probe), o.dims.centre, probe);
   o.rate = st.last_time >= 0 && time > st.last_time ? (o.density_bulk - st.last_density) / (time - st.last_time) : 0.0;
   o.radial = tms::radial_shrinkage(st.initial, o.dims);
   o.axial = tms::axial_shrinkage(st.initial, o.dims);
-  o.regimes = tms::count_regimes(recs);
+  o.regimes = cs.regimes;
   return o;
 }
 
@@ -583,9 +587,10 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
 
   auto record = [&](std::size_t step, bool series, bool profile, bool vtu, bool csv) {
     const tms::ParticleSet p = sim.particles();
-    const auto recs = sim.contacts();
+    // the contact list comes to the host only for the outputs that need every contact
+    const auto recs = profile || vtu ? sim.contacts() : decltype(sim.contacts()){};
     const double t = sim.time();
-    const Observation ob = observe(p, recs, st, t, furnace.temperature(t), R0, sim.kinetic_energy());
+    const Observation ob = observe(sim, p, st, t, furnace.temperature(t), R0);
     if (series) {
       st.series += series_row(ob);
       st.last_density = ob.density_bulk;
@@ -594,7 +599,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
         const auto& q = st.pores[k];
         double empty = HUGE_VAL;
         for (std::size_t i = 0; i < p.size(); ++i) empty = std::min(empty, tms::norm(p.position[i] - q.centre) - p.radius[i]);
-        const double solid = tms::local_solid_fraction(p, recs, q.centre, q.radius);
+        const double solid = tms::local_solid_fraction(p, tms::probe_lens_volume(sim, q.centre, q.radius), q.centre, q.radius);
         st.defects += detail::g(t) + "," + std::to_string(k) + "," + detail::g(q.radius) + "," + detail::g(std::max(0.0, empty)) + "," +
                       detail::g((1.0 - solid) * tms::sphere_volume(q.radius)) + "," + detail::g(1.0 - solid) + "\n";
       }
@@ -665,7 +670,8 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
   const std::size_t first_step = sim.step_count();
-  bool interrupted = false;
+  bool interrupted = false, wall_limit = false;
+  double output_seconds = 0;  // wall time spent observing and writing (the rest is stepping)
   Observation last{};
   while (sim.step_count() < end_step) {
     sim.step();
@@ -675,15 +681,19 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
     const bool profile = profile_steps.count(s) > 0;
     const bool vtu = (vtu_every && s % vtu_every == 0) || at_end;
     const bool csv = csv_every && (s % csv_every == 0 || at_end);
+    const auto o0 = std::chrono::steady_clock::now();
     if (series || profile || vtu || csv) last = record(s, series, profile, vtu, csv);
-    const bool stop = interrupt_requested.load() != 0 || (opt.stop_after_steps && s - first_step >= opt.stop_after_steps);
+    wall_limit = opt.max_wall_time > 0 && std::chrono::duration<double>(o0 - wall0).count() >= opt.max_wall_time;
+    const bool stop = interrupt_requested.load() != 0 || wall_limit ||
+                      (opt.stop_after_steps && s - first_step >= opt.stop_after_steps);
     if ((checkpoint_every && s % checkpoint_every == 0) || vtu || at_end || stop) flush();
     if ((checkpoint_every && s % checkpoint_every == 0) || at_end || stop) save_checkpoint();
+    const auto now = std::chrono::steady_clock::now();
+    output_seconds += std::chrono::duration<double>(now - o0).count();
     if (stop && !at_end) {
       interrupted = true;
       break;
     }
-    const auto now = std::chrono::steady_clock::now();
     if (!opt.quiet && std::chrono::duration<double>(now - last_progress).count() >= 2.0) {
       last_progress = now;
       const double wall = std::chrono::duration<double>(now - wall0).count();
@@ -697,10 +707,18 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
     }
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double steps_run = static_cast<double>(sim.step_count() - first_step);
+  char timing[256];
+  std::snprintf(timing, sizeof timing,
+                "tms-fire: wall %.1f s: stepping %.1f s (%.3g ms per step, %.3g particle-steps/s), outputs %.1f s\n", wall,
+                wall - output_seconds, steps_run > 0 ? 1e3 * (wall - output_seconds) / steps_run : 0.0,
+                wall > output_seconds ? steps_run * static_cast<double>(sim.size()) / (wall - output_seconds) : 0.0,
+                output_seconds);
   if (interrupted) {
-    err << "tms-fire: interrupted at t = " << sim.time() << " s (step " << sim.step_count() << "); outputs and checkpoint are "
-        << "consistent. Continue with: tms-fire --resume " << dir.string() << "\n";
-    return exit_interrupted;
+    err << timing << "tms-fire: " << (wall_limit ? "stopped at the wall-time limit" : "interrupted") << " at t = " << sim.time()
+        << " s (step " << sim.step_count() << "); outputs and checkpoint are consistent. Continue with: tms-fire --resume "
+        << dir.string() << "\n";
+    return wall_limit ? exit_wall_limit : exit_interrupted;
   }
   if (end_step == 0 || sim.step_count() == first_step) {  // nothing ran (resumed a finished run)
     flush();
@@ -709,7 +727,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
 
   // ---- summary and plots ------------------------------------------------------------------------
   const tms::ParticleSet pf = sim.particles();
-  const Observation fin = observe(pf, sim.contacts(), st, sim.time(), furnace.temperature(sim.time()), R0, sim.kinetic_energy());
+  const Observation fin = observe(sim, pf, st, sim.time(), furnace.temperature(sim.time()), R0);
   char summary[512];
   std::snprintf(summary, sizeof summary,
                 "tms-fire: done, %zu particles, t = %.1f s in %.1f s wall (%.0f steps/s). Final: centre %.1f K, relative "
@@ -718,7 +736,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
                 pf.size(), sim.time(), wall, wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0,
                 fin.centre, fin.density_bulk, fin.density_local, fin.density_neck, fin.coordination, fin.neck_ratio,
                 100 * fin.radial, 100 * fin.axial);
-  out << summary;
+  out << summary << timing;
   if (sc.output.plots) {
     const auto script = detail::find_plot_script();
     // the first Python with matplotlib (a pyenv python3 may lack the Debian package's module)

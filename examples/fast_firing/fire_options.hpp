@@ -18,12 +18,14 @@ struct Options {
   std::string resume_dir;             // continue the run in this folder
   bool dry_run = false;
   bool quiet = false;
+  double max_wall_time = 0;           // [s] stop cleanly (outputs, checkpoint, resume hint) after this wall time (0: never)
   std::size_t stop_after_steps = 0;   // testing: behave as if SIGINT arrived after this many steps (0: never)
   std::ostream* out = &std::cout;     // resolved parameters and summary
   std::ostream* err = &std::cerr;     // progress and errors
 };
 
 // Exit codes.
-inline constexpr int exit_ok = 0, exit_error = 1, exit_usage = 2, exit_interrupted = 130;
+// exit_wall_limit: stopped at --max-wall-time with consistent outputs and a checkpoint (continue with --resume).
+inline constexpr int exit_ok = 0, exit_error = 1, exit_usage = 2, exit_wall_limit = 3, exit_interrupted = 130;
 
 }  // namespace fire

@@ -3,7 +3,7 @@
 // TMS_FIRE_WITH_CUDA also run_cuda.cu (the CUDA path, nvcc). docs/fast_firing.md describes the keys.
 //
 //   tms-fire [SCENARIO.toml] [--out DIR] [--set section.key=value ...] [--backend openmp|cuda]
-//            [--threads N] [--resume DIR] [--dry-run] [--quiet]
+//            [--threads N] [--resume DIR] [--max-wall-time S] [--dry-run] [--quiet]
 #include <CLI/CLI.hpp>
 
 #include "fire_run.hpp"
@@ -20,6 +20,10 @@ int main(int argc, char** argv) {
   app.add_option("--backend", opt.backend, "openmp or cuda (cuda only in a CUDA build)");
   app.add_option("--threads,-j", opt.threads, "OpenMP threads (0: OMP_NUM_THREADS or all cores)");
   app.add_option("--resume", opt.resume_dir, "continue the run in this output folder from its checkpoint");
+  app.add_option("--max-wall-time", opt.max_wall_time,
+                 "stop cleanly after this many seconds of wall time (outputs and checkpoint written, exit code 3); "
+                 "continue with --resume")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--dry-run", opt.dry_run, "print the resolved scenario and the derived numbers, then exit");
   app.add_flag("--quiet,-q", opt.quiet, "no progress on stderr");
   app.set_version_flag("--version", std::string("tms-fire ") + fire::version);

@@ -129,6 +129,18 @@ TEST_CASE("tms-fire: an interrupted run resumes bit-identically") {
   // resume refuses changes
   again.sets = {"furnace.hold_time=2"};
   CHECK(tms_test_fire::run(again).code == fire::exit_usage);
+  // a wall-time limit stops the same way (exit 3, the resume hint) and the resumed run ends identically
+  o.out_dir = (d / "walled").string();
+  o.stop_after_steps = 0;
+  o.max_wall_time = 1e-9;  // reached at the first step
+  const auto r3 = tms_test_fire::run(o);
+  CHECK(r3.code == fire::exit_wall_limit);
+  CHECK(r3.err.find("wall-time limit") != std::string::npos);
+  CHECK(r3.err.find("--resume") != std::string::npos);
+  fire::Options resume_walled;
+  resume_walled.resume_dir = (d / "walled").string();
+  REQUIRE(tms_test_fire::run(resume_walled).code == fire::exit_ok);
+  CHECK(tms::read_file(d / "straight" / "series.csv") == tms::read_file(d / "walled" / "series.csv"));
 }
 
 TEST_CASE("tms-fire: bad input is a clear message and a non-zero exit, with no half-written output") {

@@ -16,6 +16,7 @@
 #include <tms/backend/openmp.hpp>
 #include <tms/tms.hpp>
 
+#include "cases/test_core_mechanics.hpp"  // tms_test::random_cloud
 #include "tms/sample/outer_layer.hpp"
 #include "tms/sample/packing.hpp"
 #include "tms/thermal/conduction.hpp"

@@ -15,24 +15,26 @@
 #include <stdexcept>
 
 #include "tms/analysis/necks.hpp"
+#include "tms/config.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
 
 namespace tms {
 
-inline double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+// (These three are host and device functions: tms/analysis/contact_sums.hpp calls them in kernels.)
+TMS_HD TMS_INLINE double sphere_volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
 // Volume of the intersection of two spheres of radii a, b whose centres are d apart [m^3].
-inline double sphere_intersection_volume(double a, double b, double d) {
+TMS_HD TMS_INLINE double sphere_intersection_volume(double a, double b, double d) {
   if (d >= a + b) return 0.0;
-  const double small = std::min(a, b);
-  if (d <= std::abs(a - b)) return sphere_volume(small);  // one inside the other
+  const double small = a < b ? a : b;
+  if (d <= (a > b ? a - b : b - a)) return sphere_volume(small);  // one inside the other
   const double s = a + b - d;
   return std::numbers::pi * s * s * (d * d + 2.0 * d * (a + b) - 3.0 * (a - b) * (a - b)) / (12.0 * d);
 }
 
 // The lens where two particles overlap (the "lens caps" of MODEL.md 8) [m^3].
-inline double lens_volume(double ri, double rj, double overlap) {
+TMS_HD TMS_INLINE double lens_volume(double ri, double rj, double overlap) {
   if (!(overlap > 0)) return 0.0;
   return sphere_intersection_volume(ri, rj, ri + rj - overlap);
 }

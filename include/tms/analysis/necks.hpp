@@ -11,12 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "tms/config.hpp"
 #include "tms/core/particles.hpp"
 
 namespace tms {
 
 // r_c / R of a contact between spheres of radii ri, rj at overlap delta: sqrt(4 R* delta) / (2 R*).
-inline double neck_ratio(double ri, double rj, double overlap) {
+TMS_HD TMS_INLINE double neck_ratio(double ri, double rj, double overlap) {
   if (!(overlap > 0)) return 0.0;
   const double rs = ri * rj / (ri + rj);
   return std::sqrt(4.0 * rs * overlap) / (2.0 * rs);
