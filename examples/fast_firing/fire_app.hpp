@@ -586,7 +586,8 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   const double section_half = 2.0 * R0;  // two particle layers: |y - y_axis| <= 2 R0
 
   auto record = [&](std::size_t step, bool series, bool profile, bool vtu, bool csv) {
-    const tms::ParticleSet p = sim.particles();
+    // a series row needs positions, radii, temperatures and flags; snapshots need every field
+    const tms::ParticleSet p = vtu || csv ? sim.particles() : sim.particle_geometry();
     // the contact list comes to the host only for the outputs that need every contact
     const auto recs = profile || vtu ? sim.contacts() : decltype(sim.contacts()){};
     const double t = sim.time();

@@ -80,6 +80,17 @@ struct ParticleArrays {
     from_host(backend, p.flags, flags);
   }
 
+  // Only position, radius, temperature and flags (velocities, spins and materials left empty): what
+  // the observables need, at half the transfer of download().
+  ParticleSet download_geometry(const B& backend) const {
+    ParticleSet p;
+    p.position = to_host(backend, position);
+    p.radius = to_host(backend, radius);
+    p.temperature = to_host(backend, temperature);
+    p.flags = to_host(backend, flags);
+    return p;
+  }
+
   ParticleSet download(const B& backend) const {
     ParticleSet p;
     p.position = to_host(backend, position);

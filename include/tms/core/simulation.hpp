@@ -217,6 +217,8 @@ class Simulation {
   std::size_t size() const { return particles_.size(); }
 
   ParticleSet particles() const { return particles_.download(backend_); }
+  // Positions, radii, temperatures and flags only (ParticleArrays::download_geometry).
+  ParticleSet particle_geometry() const { return particles_.download_geometry(backend_); }
   // Backend-resident storage for observers (analysis kernels); do not resize.
   ParticleArrays<B>& arrays() { return particles_; }
   const ParticleArrays<B>& arrays() const { return particles_; }
@@ -544,6 +546,7 @@ class Simulation {
     const Vec3 gravity = config_.gravity;
     const double T_env = environment_temperature_;
     const PairAction* stored = raw(pair_action_);
+    const unsigned char* touching = raw(active_);  // set by pair_kernel this step: open pairs add nothing
     // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
     if constexpr (implicit) velocity_next_.resize(p.size);
     Vec3* v_next = implicit ? raw(velocity_next_) : nullptr;
@@ -554,10 +557,10 @@ class Simulation {
       ParticleSums sum;
       sum.force = p.mass[i] * gravity;
       for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k)  // i is `first`: receives the opposite
-        add_pair(sum, true, R, stored[k], p.velocity, l.second[k]);
+        if (touching[k]) add_pair(sum, true, R, stored[k], p.velocity, l.second[k]);
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
         const int k = l.reverse_pairs[r];
-        add_pair(sum, false, R, stored[k], p.velocity, l.first[k]);
+        if (touching[k]) add_pair(sum, false, R, stored[k], p.velocity, l.first[k]);
       }
       const ParticleNext nx = finish_particle(p, i, sum, h, T_env, dt);
       p.position[i] = nx.x;
