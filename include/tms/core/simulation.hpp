@@ -287,8 +287,8 @@ class Simulation {
       const typename Heat::Params h = heat_;
       const double dt = config_.time_step;
       const double T_env = environment_temperature_;
-      vec<double> g(Heat::has_pair_mechanisms ? list_.pair_count() : 0);
-      double* G = raw(g);
+      pair_conductance_.resize(Heat::has_pair_mechanisms ? list_.pair_count() : 0);  // kept: no allocation per check
+      double* G = raw(pair_conductance_);
       if constexpr (Heat::has_pair_mechanisms)
         parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
           ContactGeometry geo;
@@ -704,6 +704,7 @@ class Simulation {
   vec<unsigned char> active_;
   vec<int> map_;
   vec<PairAction> pair_action_;  // GatherSchedule: each listed pair's action of this step
+  vec<double> pair_conductance_;  // max_stable_heat_step's G_ij
   vec<Vec3> velocity_next_;
   // FusedSchedule's second buffers (the new particle and contact state of a step)
   vec<Vec3> position_next_, spin_next_;
