@@ -78,6 +78,7 @@ void tms_step(benchmark::State& state) {
   const tms::RegimeCounts regimes = tms::count_regimes(sim.contacts());
   state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
   state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
+  state.counters["bytes_per_particle"] = static_cast<double>(sim.memory_bytes()) / static_cast<double>(n);
   state.counters["neighbor_builds"] = static_cast<double>(sim.neighbor_builds());
   state.counters["steps"] = static_cast<double>(sim.step_count());
   state.SetLabel(std::string("schedule=") + Schedule::name);

@@ -558,7 +558,8 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
         << ", S_l = " << detail::g(d.length_scaling) << ", " << d.total_steps << " steps of " << dt << " s on "
         << B::name;
     if constexpr (requires { backend.thread_count(); }) err << " (" << backend.thread_count() << " threads)";
-    err << "\n"
+    err << ", " << detail::g(static_cast<double>(sim.memory_bytes()) / 1e6) << " MB on the backend ("
+        << static_cast<long>(static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.size())) << " B per particle)\n"
         << d.time_scales;
   }
 

@@ -77,4 +77,14 @@ template <class B>
 concept Backend = requires { typename B::template vector<double>; typename B::template vector<int>; } &&
     requires { { B::name } -> std::convertible_to<const char*>; };
 
+// Bytes a backend vector holds allocated (its capacity), for memory reports.
+template <class V>
+std::size_t allocated_bytes(const V& v) {
+  return static_cast<std::size_t>(v.capacity()) * sizeof(typename V::value_type);
+}
+template <class V, class... Vs>
+std::size_t allocated_bytes(const V& v, const Vs&... vs) {
+  return allocated_bytes(v) + allocated_bytes(vs...);
+}
+
 }  // namespace tms

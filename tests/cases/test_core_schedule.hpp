@@ -125,6 +125,11 @@ TEST_CASE_TEMPLATE("Schedule: gather and fused steps agree on a TMS firing acros
   MESSAGE("regimes after 600 steps: " << regimes.elastic << " elastic, " << regimes.sintering << " sintering, " << regimes.sintering_repulsion << " with repulsion");
   CHECK(regimes.elastic > 100);  // both regimes are exercised
   CHECK(regimes.sintering + regimes.sintering_repulsion > 100);
+  // Memory: at least the particle fields (13 per particle, 104 B of them doubles or Vec3) and the
+  // contact states; the fused schedule stores no pair results, so it holds less than the gather one.
+  const std::size_t n = ps.size(), np = fused.neighbor_list().pair_count();
+  CHECK(fused.memory_bytes() > n * 150 + np * sizeof(typename Fused::state_type));
+  CHECK(fused.memory_bytes() < gather.memory_bytes());
   const double worst = difference(fused.particles(), gather.particles());
   MESSAGE("backend " << std::string(B::name) << ": TMS firing, fused vs gather, largest relative difference " << worst);
   CHECK(worst <= tolerance);

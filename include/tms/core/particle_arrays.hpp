@@ -45,6 +45,10 @@ struct ParticleArrays {
   vec<unsigned> flags;
 
   std::size_t size() const { return position.size(); }
+  std::size_t memory_bytes() const {
+    return allocated_bytes(position, velocity, angular_velocity, force, torque, radius, mass, thermal_mass, temperature,
+                           heat_flow, conductivity, material, flags);
+  }
 
   ParticleView view() {
     return {raw(position),  raw(velocity),     raw(angular_velocity), raw(force),     raw(torque),

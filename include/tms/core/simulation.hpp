@@ -226,6 +226,13 @@ class Simulation {
   const vec<state_type>& contact_states() const { return state_; }
   const vec<unsigned char>& contact_active() const { return active_; }
   std::size_t neighbor_builds() const { return list_.build_count(); }
+  // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's
+  // buffers (not counting a backend's temporary allocations during a rebuild's sort).
+  std::size_t memory_bytes() const {
+    return particles_.memory_bytes() + list_.memory_bytes() +
+           allocated_bytes(state_, active_, map_, pair_action_, velocity_next_, pair_conductance_, position_next_,
+                           spin_next_, temperature_next_, conductivity_next_, state_next_, active_next_);
+  }
 
   std::vector<ContactRecord<state_type>> contacts() const {
     const auto first = to_host(backend_, list_.first()), second = to_host(backend_, list_.second());

@@ -122,6 +122,7 @@ class CellGrid {
   }
   double cell_size() const { return 1.0 / inverse_cell_size_; }
   long long cell_count() const { return static_cast<long long>(nx_) * ny_ * nz_; }
+  std::size_t memory_bytes() const { return allocated_bytes(keys_, sorted_index_, cell_start_); }
 
  private:
   CellGridView view_unsorted() const { return {origin_, inverse_cell_size_, nx_, ny_, nz_, nullptr, nullptr}; }

@@ -173,6 +173,11 @@ class VerletList {
   const vec<int>& first() const { return first_; }
   const vec<int>& second() const { return second_; }
   const vec<int>& offsets() const { return offsets_; }
+  // Device memory held by the list, its cell grid and the previous build's rows [B].
+  std::size_t memory_bytes() const {
+    return grid_.memory_bytes() + allocated_bytes(offsets_, counts_, first_, second_, reverse_keys_, reverse_offsets_,
+                                                  reverse_pairs_, previous_offsets_, previous_second_, reference_position_);
+  }
 
  private:
   CellGrid<B> grid_;
