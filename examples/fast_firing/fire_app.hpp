@@ -558,8 +558,10 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
         << ", S_l = " << detail::g(d.length_scaling) << ", " << d.total_steps << " steps of " << dt << " s on "
         << B::name;
     if constexpr (requires { backend.thread_count(); }) err << " (" << backend.thread_count() << " threads)";
-    err << ", " << detail::g(static_cast<double>(sim.memory_bytes()) / 1e6) << " MB on the backend ("
-        << static_cast<long>(static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.size())) << " B per particle)\n"
+    char mem[96];
+    std::snprintf(mem, sizeof mem, ", %.4g MB on the backend (%.0f B per particle)\n", static_cast<double>(sim.memory_bytes()) / 1e6,
+                  static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.size()));
+    err << mem
         << d.time_scales;
   }
 
