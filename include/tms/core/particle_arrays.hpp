@@ -96,14 +96,10 @@ struct ParticleArrays {
   }
 
   ParticleSet download(const B& backend) const {
-    ParticleSet p;
-    p.position = to_host(backend, position);
-    p.radius = to_host(backend, radius);
+    ParticleSet p = download_geometry(backend);
     p.velocity = to_host(backend, velocity);
     p.angular_velocity = to_host(backend, angular_velocity);
-    p.temperature = to_host(backend, temperature);
     p.material = to_host(backend, material);
-    p.flags = to_host(backend, flags);
     return p;
   }
 };
