@@ -21,6 +21,8 @@ import sys
 
 
 def read(path):
+    if not os.path.exists(path):  # an output left out (e.g. a big section.csv not copied): no plot from it
+        return {}
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
     return {k: [float(r[k]) for r in rows] for k in (rows[0].keys() if rows else [])}
