@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
   fire::Options opt;
   CLI::App app{"tms-fire: fire a green body in a virtual furnace and write the paper's observables.\n"
                "Without a scenario it runs the built-in default: a scaled-down 1350 C instantaneous firing of an\n"
-               "Al2O3 cylinder (about 3000 particles, a few minutes on 2 cores). See docs/fast_firing.md."};
+               "Al2O3 cylinder (about 3000 particles, under a minute on 2 cores). See docs/fast_firing.md."};
   app.add_option("scenario", opt.scenario_file, "scenario file (TOML); keys and defaults: docs/fast_firing.md");
   app.add_option("--out,-o", opt.out_dir, "output folder (default: fire-out)");
   app.add_option("--set,-s", opt.sets, "override a scenario key, e.g. --set furnace.hold_temperature=1523.15 (repeatable)")
