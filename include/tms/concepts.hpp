@@ -6,6 +6,7 @@
 #include <concepts>
 #include <cstddef>
 #include <type_traits>
+#include <vector>
 
 #include "tms/contact/geometry.hpp"
 
@@ -76,6 +77,14 @@ concept MaterialProperties = requires { typename P::Params; } &&
 template <class B>
 concept Backend = requires { typename B::template vector<double>; typename B::template vector<int>; } &&
     requires { { B::name } -> std::convertible_to<const char*>; };
+
+// The raw pointer of a std::vector (the OpenMP backend's storage). Declared here, before every library
+// template that calls raw(), because argument-dependent lookup for std::vector searches namespace std only:
+// a backend header included after the library headers could not supply it.
+template <class T>
+T* raw(std::vector<T>& v) { return v.data(); }
+template <class T>
+const T* raw(const std::vector<T>& v) { return v.data(); }
 
 // Bytes a backend vector holds allocated (its capacity), for memory reports.
 template <class V>

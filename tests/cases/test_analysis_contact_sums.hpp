@@ -7,11 +7,11 @@
 
 #include <cmath>
 
-#include <tms/backend/openmp.hpp>  // before the library headers (raw() for std::vector)
 #include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
 #include <tms/analysis/shrinkage.hpp>
+#include <tms/backend/openmp.hpp>  // after the library headers on purpose: the order must not matter
 
 #include "cases/test_core_schedule.hpp"  // green_body_across_t_min
 

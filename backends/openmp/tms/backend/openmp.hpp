@@ -15,6 +15,7 @@
 #include <omp.h>
 #endif
 
+#include "tms/concepts.hpp"
 #include "tms/config.hpp"
 
 namespace tms {
@@ -34,10 +35,8 @@ struct OpenMP {
   }
 };
 
-template <class T>
-T* raw(std::vector<T>& v) { return v.data(); }
-template <class T>
-const T* raw(const std::vector<T>& v) { return v.data(); }
+// raw() for std::vector is in tms/concepts.hpp: the library's templates find it by ordinary lookup,
+// whichever header comes first (argument-dependent lookup would search only namespace std).
 
 template <class T>
 std::vector<T> to_host(const OpenMP&, const std::vector<T>& v) { return v; }
