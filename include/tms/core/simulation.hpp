@@ -377,6 +377,14 @@ class Simulation {
     if constexpr (Schedule::fused) {
       state_next_.resize(np);
       active_next_.resize(np);
+      const std::size_t n = particles_.size();  // the particles' second buffers (n never changes)
+      position_next_.resize(n);
+      velocity_next_.resize(n);
+      spin_next_.resize(n);
+      if constexpr (Heat::enabled) {
+        temperature_next_.resize(n);
+        conductivity_next_.resize(n);
+      }
       return;
     }
     pair_action_.resize(np);
@@ -599,16 +607,9 @@ class Simulation {
     const unsigned char* act = raw(active_);
     state_type* st_next = raw(state_next_);
     unsigned char* act_next = raw(active_next_);
-    position_next_.resize(n);
-    velocity_next_.resize(n);
-    spin_next_.resize(n);
     Vec3* x_next = raw(position_next_);
     Vec3* v_next = raw(velocity_next_);
     Vec3* w_next = raw(spin_next_);
-    if constexpr (Heat::enabled) {
-      temperature_next_.resize(n);
-      conductivity_next_.resize(n);
-    }
     double* T_next = Heat::enabled ? raw(temperature_next_) : nullptr;
     double* kappa_next = Heat::enabled ? raw(conductivity_next_) : nullptr;
     parallel_for(backend_, n, TMS_LAMBDA(std::size_t ii) {
