@@ -96,6 +96,13 @@ TEST_CASE("sintering: Delta_b (eq. 19) equals MODEL.md's 2.69e-34 at 1250 C and 
   // Arrhenius: 100 K hotter is ~9.5x faster here; far below T_min it underflows to the floor, not 0
   CHECK(d1350 / d1250 == doctest::Approx(9.461).epsilon(1e-3));
   CHECK(ParhamiMcMeeking::diffusion_parameter(p, 300.0) > 0.0);
+  // the inverse that the viscosities use: 1 / Delta_b to round-off, finite where Delta_b hits its floor
+  for (const double t : {300.0, 1373.15, 1523.15, 1623.15, 2000.0})
+    CHECK(ParhamiMcMeeking::inverse_diffusion_parameter(p, t) * ParhamiMcMeeking::diffusion_parameter(p, t) ==
+          doctest::Approx(1.0).epsilon(1e-14));
+  const double cold = ParhamiMcMeeking::inverse_diffusion_parameter(p, 20.0);
+  CHECK(std::isfinite(cold));
+  CHECK(cold * ParhamiMcMeeking::diffusion_parameter(p, 20.0) == doctest::Approx(1.0).epsilon(1e-14));
 }
 
 TEST_CASE("sintering: forces of eqs. 21-22 in the sign convention of MODEL.md 2") {

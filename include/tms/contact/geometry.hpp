@@ -34,6 +34,8 @@ struct ContactGeometry {
   TMS_HD TMS_INLINE double neck_radius() const {
     return overlap > 0 ? std::sqrt(4.0 * effective_radius * overlap) : 0.0;
   }
+  // r_c^2 = 4 R* delta (no square root), 0 when not in contact.
+  TMS_HD TMS_INLINE double neck_radius_squared() const { return overlap > 0 ? 4.0 * effective_radius * overlap : 0.0; }
   // Contact temperature T_bar = (T_i + T_j) / 2 (eq. 20) [K].
   TMS_HD TMS_INLINE double mean_temperature() const { return 0.5 * (temperature_i + temperature_j); }
   // Normal and tangential parts of a relative velocity.

@@ -47,6 +47,13 @@ struct ParhamiMcMeeking {
                      (p.boltzmann * T);
     return d > 2.2250738585072014e-308 ? d : 2.2250738585072014e-308;
   }
+  // 1 / Delta_b [kg/(m^4 s)]: the form the viscosities use (one exponential, no division by a
+  // vanishing number); capped at 1 / DBL_MIN, matching diffusion_parameter's floor.
+  static TMS_HD TMS_INLINE double inverse_diffusion_parameter(const Params& p, double T) {
+    const double d = p.boltzmann * T * std::exp(p.activation_energy / (p.gas_constant * T)) /
+                     (p.atomic_volume * p.boundary_diffusivity);
+    return d < 4.4942328371557898e307 ? d : 4.4942328371557898e307;
+  }
   // Magnitude of the attraction (alpha/beta) pi R gamma_s [N] (21).
   static TMS_HD TMS_INLINE double attraction(const Params& p, double pair_radius) {
     return p.alpha / p.beta * std::numbers::pi * pair_radius * p.surface_energy;
@@ -76,11 +83,12 @@ struct ParhamiMcMeeking {
     ContactForce out;
     if (!(g.overlap > 0.0)) return out;
     const double R = g.pair_radius();
-    const double rc = g.neck_radius();
-    const double diffusion = diffusion_parameter(p, g.mean_temperature());
+    const double rc2 = g.neck_radius_squared();
+    // c_n and c_t (21, 22) as normal_viscosity and tangential_viscosity write them, sharing 1 / (2 beta Delta_b).
+    const double scale = std::numbers::pi / (2.0 * p.beta) * inverse_diffusion_parameter(p, g.mean_temperature());
     out.force = -attraction(p, R) * g.normal;
-    out.normal_damping = normal_viscosity(p, rc, diffusion);
-    out.tangential_damping = tangential_viscosity(p, R, rc, diffusion);
+    out.normal_damping = scale * rc2 * rc2;
+    out.tangential_damping = scale * p.slip_viscosity * R * R * rc2;
     return out;
   }
 
