@@ -18,6 +18,7 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
+#include <type_traits>
 
 #include "bench_common.hpp"
 #include "tms/contact/tms_law.hpp"
@@ -32,7 +33,8 @@ namespace tms_bench_sintering {
 
 enum class Phase { step, rebuild_check, pair_pass, gather_pass, fused_pass };
 
-template <class B, class Schedule, Phase phase>
+// SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %).
+template <class B, class Schedule, Phase phase, int SkinPercent = 0>
 void tms_step(benchmark::State& state) {
   using Law = tms::TmsContact<>;
   using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
@@ -59,6 +61,11 @@ void tms_step(benchmark::State& state) {
   tms::SimulationConfig config;
   config.time_step = 1e-3;
   config.mass_scale = 1.8e19;
+  if constexpr (SkinPercent > 0) {
+    double rmax = 0;
+    for (double r : bed.radius) rmax = std::max(rmax, r);
+    config.skin = 0.01 * SkinPercent * rmax;
+  }
   const B backend = tms::bench::backend_with<B>(threads);
   using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule>;
   Sim sim(backend, bed, law, heat, config);
@@ -81,7 +88,10 @@ void tms_step(benchmark::State& state) {
   state.counters["bytes_per_particle"] = static_cast<double>(sim.memory_bytes()) / static_cast<double>(n);
   state.counters["neighbor_builds"] = static_cast<double>(sim.neighbor_builds());
   state.counters["steps"] = static_cast<double>(sim.step_count());
-  state.SetLabel(std::string("schedule=") + Schedule::name);
+  state.SetLabel(std::string("schedule=") + Schedule::name + " launch=" +
+                 std::to_string(Schedule::launch::threads_per_block) + "x" +
+                 std::to_string(Schedule::launch::min_blocks_per_sm) +
+                 " lanes=" + std::to_string(Schedule::launch::lanes_per_item));
 }
 
 }  // namespace tms_bench_sintering
@@ -90,8 +100,10 @@ void tms_step(benchmark::State& state) {
 namespace tms_bench_sintering {
 inline const bool registered = [] {
   using B = TMS_BENCH_BACKEND;
-  using tms::FusedSchedule;
   using tms::GatherSchedule;
+  // The backend's own fused schedule where it has one (CUDA: the tuned launch shape), else the plain one.
+  using FusedSchedule = std::conditional_t<tms::default_schedule_t<B>::fused, tms::default_schedule_t<B>,
+                                           tms::FusedSchedule>;
   auto add = [](const char* name, auto fn) {
     benchmark::internal::Benchmark* b = benchmark::RegisterBenchmark(name, fn);
 #if defined(__CUDACC__)
@@ -107,6 +119,26 @@ inline const bool registered = [] {
   add("BM_PairPass_TmsContact", &tms_step<B, GatherSchedule, Phase::pair_pass>);
   add("BM_GatherPass_Leapfrog", &tms_step<B, GatherSchedule, Phase::gather_pass>);
   add("BM_FusedPass_TmsContact", &tms_step<B, FusedSchedule, Phase::fused_pass>);
+#if defined(__CUDACC__)
+  // Other launch shapes of the fused pass (threads per block x blocks per SM the registers are capped
+  // for, lanes per particle) and a thinner Verlet skin, at the paper's size, beside tms::Cuda's own
+  // shape (the unsuffixed names): benchmarks/RESULTS.md has the comparison.
+  using tms::BasicFusedSchedule;
+  using tms::LaunchShape;
+  auto add_big = [](const char* name, auto fn) {
+    benchmark::RegisterBenchmark(name, fn)->Args({1160000, 0})->UseManualTime()->Unit(benchmark::kMillisecond);
+  };
+  using F256x0 = BasicFusedSchedule<LaunchShape<256, 0>>;  // no register cap, one lane (before the tuning)
+  using F256x2L2 = BasicFusedSchedule<LaunchShape<256, 2, 2>>;
+  using F256x2L4 = BasicFusedSchedule<LaunchShape<256, 2, 4>>;
+  add_big("BM_FusedPass_TmsContact_256x0", &tms_step<B, F256x0, Phase::fused_pass>);
+  add_big("BM_FusedPass_TmsContact_256x2L2", &tms_step<B, F256x2L2, Phase::fused_pass>);
+  add_big("BM_FusedPass_TmsContact_256x2L4", &tms_step<B, F256x2L4, Phase::fused_pass>);
+  add_big("BM_TmsStep_TmsContactFused_256x2L2", &tms_step<B, F256x2L2, Phase::step>);
+  add_big("BM_TmsStep_TmsContactFused_256x0", &tms_step<B, F256x0, Phase::step>);
+  add_big("BM_TmsStep_TmsContactFused_skin10", &tms_step<B, FusedSchedule, Phase::step, 10>);
+  add_big("BM_FusedPass_TmsContact_skin10", &tms_step<B, FusedSchedule, Phase::fused_pass, 10>);
+#endif
   return true;
 }();
 }  // namespace tms_bench_sintering

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "tms/config.hpp"
 #include "tms/contact/geometry.hpp"
 
 namespace tms {
@@ -77,6 +78,53 @@ concept MaterialProperties = requires { typename P::Params; } &&
 template <class B>
 concept Backend = requires { typename B::template vector<double>; typename B::template vector<int>; } &&
     requires { { B::name } -> std::convertible_to<const char*>; };
+
+// A kernel's launch shape, a compile-time hint for backends that launch thread blocks (CUDA: threads
+// per block, and the blocks per multiprocessor that __launch_bounds__ asks the register allocator to
+// make room for; 0 = no request). Host backends ignore it: parallel_for(b, n, f, shape) is
+// parallel_for(b, n, f) for every backend without its own overload.
+// LanesPerItem: how many threads of a warp share one item of parallel_for_lanes (1, 2, 4, 8, 16 or 32).
+template <unsigned ThreadsPerBlock = 256, unsigned MinBlocksPerSM = 0, unsigned LanesPerItem = 1>
+struct LaunchShape {
+  static_assert(ThreadsPerBlock > 0 && ThreadsPerBlock % 32 == 0 && ThreadsPerBlock <= 1024,
+                "LaunchShape: threads per block must be a multiple of 32 in [32, 1024]");
+  static_assert(LanesPerItem > 0 && LanesPerItem <= 32 && (LanesPerItem & (LanesPerItem - 1)) == 0,
+                "LaunchShape: lanes per item must be a power of two up to 32");
+  static constexpr unsigned threads_per_block = ThreadsPerBlock;
+  static constexpr unsigned min_blocks_per_sm = MinBlocksPerSM;
+  static constexpr unsigned lanes_per_item = LanesPerItem;
+};
+
+template <class B, class F, unsigned T, unsigned M, unsigned L>
+void parallel_for(const B& backend, std::size_t n, F f, LaunchShape<T, M, L>) {
+  parallel_for(backend, n, f);
+}
+
+// The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size), and
+// lanes.broadcast(x, r), lane r's x in every lane of the item (every lane of the item must call it).
+// One lane: the host backends' case.
+struct SingleLane {
+  static constexpr unsigned size = 1;
+  TMS_HD TMS_INLINE unsigned rank() const { return 0; }
+  template <class T>
+  TMS_HD TMS_INLINE T broadcast(T x, unsigned) const { return x; }
+};
+
+// The lanes type a backend hands to parallel_for_lanes for a LaunchShape (SingleLane unless the backend
+// specialises lanes_of: CUDA's WarpLanes). Kernels name it, because nvcc's device lambdas cannot be generic.
+template <class B, unsigned LanesPerItem>
+struct lanes_of {
+  using type = SingleLane;
+};
+template <class B, class Shape>
+using lanes_t = typename lanes_of<B, Shape::lanes_per_item>::type;
+
+// f(i, lanes) for i in [0, n), each item run by LaunchShape::lanes_per_item threads together where
+// the backend has lanes (CUDA), by one thread with SingleLane elsewhere.
+template <class B, class F, unsigned T, unsigned M, unsigned L>
+void parallel_for_lanes(const B& backend, std::size_t n, F f, LaunchShape<T, M, L>) {
+  parallel_for(backend, n, [f](std::size_t i) { f(i, SingleLane{}); });
+}
 
 // The raw pointer of a std::vector (the OpenMP backend's storage). Declared here, before every library
 // template that calls raw(), because argument-dependent lookup for std::vector searches namespace std only:

@@ -3,7 +3,8 @@
 // sides in one pass over particles. Same physics, same summation order: bit-identical where one
 // compiler builds both (the host), within 1e-12 on the GPU (nvcc contracts the two kernels' arithmetic
 // into FMAs independently). Also: the fused pass gives exactly opposite pair forces (Newton's third law
-// to the last bit on the host), and a fused run is bit-identical when repeated.
+// to the last bit on the host), and a fused run is bit-identical when repeated, also with several lanes
+// per particle, and whatever the skin.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -139,6 +140,48 @@ TEST_CASE_TEMPLATE("Schedule: gather and fused steps agree on a TMS firing acros
   double q = 0;
   for (std::size_t i = 0; i < a.size(); ++i) q = std::max(q, std::abs(a[i] - b[i]) / (std::abs(b[i]) + 1e-30));
   CHECK(q <= (tolerance > 0 ? 1e-9 : 0.0));
+}
+
+TEST_CASE_TEMPLATE("Schedule: the fused pass with 4 lanes per particle agrees with gather and repeats bit for bit", B,
+                   TMS_TEST_BACKENDS) {
+  // On CUDA, 4 threads share each particle: they evaluate 4 pairs at once and each adds all 4 actions
+  // in list order, so the sums keep the gather's order (within the FMA tolerance of two kernels), and
+  // repeats are bit-identical. On the host (one lane), the gather's code exactly.
+  using namespace tms_test_schedule;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation>;
+  using Lanes4 = tms::BasicFusedSchedule<tms::LaunchShape<64, 0, 4>>;
+  const Law::Params law = Law::make();
+  const tms::ParticleSet ps = green_body_across_t_min<B>(law.selector.minimum_temperature);
+  Heat::Params heat;
+  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;
+  heat.mechanism<tms::Radiation>().area_scaling = 1.1e-3;
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  cfg.environment_temperature = law.selector.minimum_temperature;
+  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, tms::GatherSchedule> gather(B{}, ps, law, heat, cfg);
+  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Lanes4> lanes(B{}, ps, law, heat, cfg);
+  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Lanes4> again(B{}, ps, law, heat, cfg);
+  gather.run(300);
+  lanes.run(300);
+  again.run(300);
+  const double worst = difference(lanes.particles(), gather.particles());
+  MESSAGE("backend " << std::string(B::name) << ": 4-lane fused vs gather, largest relative difference " << worst);
+  CHECK(worst <= tolerance);
+  CHECK(difference(lanes.particles(), again.particles()) == 0.0);
+  const auto a = tms::to_host(lanes.backend(), lanes.arrays().heat_flow);
+  const auto b = tms::to_host(gather.backend(), gather.arrays().heat_flow);
+  double q = 0, scale = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) q = std::max(q, std::abs(a[i] - b[i])), scale = std::max(scale, std::abs(b[i]));
+  CHECK(scale > 0);
+  CHECK(q <= (tolerance > 0 ? 1e-9 * scale : 0.0));
+  // A thinner skin lists fewer non-touching pairs, so other pairs share a lane group: same trajectory.
+  cfg.skin = 0.05 * 1e-7;
+  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Lanes4> thin(B{}, ps, law, heat, cfg);
+  thin.run(300);
+  CHECK(thin.neighbor_list().pair_count() < lanes.neighbor_list().pair_count());
+  CHECK(difference(thin.particles(), lanes.particles()) == 0.0);
 }
 
 TEST_CASE_TEMPLATE("Schedule: the fused pass gives exactly opposite pair forces", B, TMS_TEST_BACKENDS) {

@@ -316,16 +316,21 @@ class Simulation {
     }
   }
 
-  // Geometry of pair (i, j); public so that observers compute overlaps the same way.
-  static TMS_HD TMS_INLINE void make_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
+  // Geometry of pair (i, j); public so that observers compute overlaps the same way. In two parts:
+  // pair_overlap (positions and radii: all that an open pair needs) and complete_geometry (the rest), so
+  // that the pair passes read no velocity, spin, mass or temperature of a listed pair that does not touch.
+  static TMS_HD TMS_INLINE void pair_overlap(const ParticleView& p, int i, int j, ContactGeometry& g) {
     const Vec3 d = p.position[j] - p.position[i];
     g.distance = norm(d);
-    g.normal = g.distance > 0 ? d / g.distance : Vec3{0, 0, 1};
+    g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
     g.radius_i = p.radius[i];
     g.radius_j = p.radius[j];
     g.overlap = g.radius_i + g.radius_j - g.distance;
+  }
+  static TMS_HD TMS_INLINE void complete_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
     g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
-    g.effective_mass = p.mass[i] * p.mass[j] / (p.mass[i] + p.mass[j]);
+    const double m_i = p.mass[i], m_j = p.mass[j];
+    g.effective_mass = m_i * m_j / (m_i + m_j);
     g.relative_velocity = p.velocity[j] - p.velocity[i];
     // Lever arms to the contact point, R - delta/2 (their sum is the distance, so torques conserve
     // angular momentum exactly; MODEL.md 2 writes R_i, R_j, which differs by O(delta/R)).
@@ -337,6 +342,10 @@ class Simulation {
     g.conductivity_i = p.conductivity[i];
     g.conductivity_j = p.conductivity[j];
     g.dt = dt;
+  }
+  static TMS_HD TMS_INLINE void make_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
+    pair_overlap(p, i, j, g);
+    complete_geometry(p, i, j, dt, g);
   }
 
  public:  // implementation; public because nvcc's extended lambdas may not live in private members
@@ -455,9 +464,10 @@ class Simulation {
                                               const ParticleView& p, int i, int j, double dt, bool active,
                                               state_type& s, PairAction& a) {
     ContactGeometry g;
-    make_geometry(p, i, j, dt, g);
+    pair_overlap(p, i, j, g);
     if constexpr (implicit) a.normal = g.normal;
     if (!(g.overlap > 0)) return false;
+    complete_geometry(p, i, j, dt, g);
     if (!active) s = Law::initial_state(law, g, false);
     const ContactForce f = Law::eval(law, g, s);
     a.force = f.force;
@@ -499,6 +509,26 @@ class Simulation {
         sum.damping_rhs += c * velocity[other];
       }
     }
+  }
+
+  // Lane r's pair action in every lane of a particle (FusedSchedule with lanes_per_item > 1).
+  template <class Lanes>
+  static TMS_HD TMS_INLINE Vec3 broadcast_vec(const Lanes& lanes, const Vec3& v, unsigned r) {
+    return {lanes.broadcast(v.x, r), lanes.broadcast(v.y, r), lanes.broadcast(v.z, r)};
+  }
+  template <class Lanes>
+  static TMS_HD TMS_INLINE PairAction broadcast_action(const Lanes& lanes, const PairAction& a, unsigned r) {
+    PairAction b;
+    b.force = broadcast_vec(lanes, a.force, r);
+    b.torque_direction = broadcast_vec(lanes, a.torque_direction, r);
+    b.half_overlap = lanes.broadcast(a.half_overlap, r);
+    if constexpr (Heat::has_pair_mechanisms) b.heat = lanes.broadcast(a.heat, r);
+    if constexpr (implicit) {
+      b.normal_damping = lanes.broadcast(a.normal_damping, r);
+      b.tangential_damping = lanes.broadcast(a.tangential_damping, r);
+      b.normal = broadcast_vec(lanes, a.normal, r);
+    }
+    return b;
   }
 
   // Surface heat, eq. 11, and the integrator for particle i: writes force, torque and heat flow in
@@ -549,7 +579,7 @@ class Simulation {
       if (touching) st[k] = s;
       act[k] = touching ? 1 : 0;
       out[k] = a;
-    });
+    }, typename Schedule::launch{});
   }
 
   // GatherSchedule, pass 2: every particle gathers its stored pair results and is integrated.
@@ -586,7 +616,7 @@ class Simulation {
         p.temperature[i] = nx.T;
         p.conductivity[i] = nx.kappa;
       }
-    });
+    }, typename Schedule::launch{});
     if constexpr (implicit) particles_.velocity.swap(velocity_next_);
   }
 
@@ -612,7 +642,8 @@ class Simulation {
     Vec3* w_next = raw(spin_next_);
     double* T_next = Heat::enabled ? raw(temperature_next_) : nullptr;
     double* kappa_next = Heat::enabled ? raw(conductivity_next_) : nullptr;
-    parallel_for(backend_, n, TMS_LAMBDA(std::size_t ii) {
+    using Lanes = lanes_t<B, typename Schedule::launch>;
+    parallel_for_lanes(backend_, n, TMS_LAMBDA(std::size_t ii, Lanes lanes) {
       (void)T_next;  // nvcc: capture before use inside if constexpr
       (void)kappa_next;
       const int i = static_cast<int>(ii);
@@ -622,20 +653,37 @@ class Simulation {
       const int row = l.offsets[i], own = l.offsets[i + 1] - row;
       const int rrow = l.reverse_offsets[i], total = own + (l.reverse_offsets[i + 1] - rrow);
       // One loop and one copy of the pair code for both rows, so both sides of a pair are evaluated
-      // by identical instructions (exactly opposite forces).
-      for (int t = 0; t < total; ++t) {
-        const bool is_first = t < own;
-        const int k = is_first ? row + t : l.reverse_pairs[rrow + t - own];
-        const int a_i = l.first[k], a_j = l.second[k];
+      // by identical instructions (exactly opposite forces). With several lanes per particle, the
+      // lanes evaluate `lanes` consecutive pairs at a time and then every lane adds their actions in
+      // list order: the same sums, in the same order, as with one lane (so results do not depend on
+      // how many listed pairs do not touch, i.e. on when the list was built).
+      for (int base = 0; base < total; base += static_cast<int>(lanes.size)) {
+        const int t = base + static_cast<int>(lanes.rank());
         PairAction a;
-        state_type s = st[k];
-        const bool touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
-        if (is_first) {
-          st_next[k] = s;
-          act_next[k] = touching ? 1 : 0;
+        bool touching = false, is_first = false;
+        int other = 0;
+        if (t < total) {
+          is_first = t < own;
+          const int k = is_first ? row + t : l.reverse_pairs[rrow + t - own];
+          const int a_i = l.first[k], a_j = l.second[k];
+          state_type s = st[k];
+          touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
+          if (is_first) {
+            st_next[k] = s;
+            act_next[k] = touching ? 1 : 0;
+          }
+          other = is_first ? a_j : a_i;
         }
-        if (touching) add_pair(sum, is_first, R, a, p.velocity, is_first ? a_j : a_i);
+        if constexpr (Lanes::size == 1) {
+          if (touching) add_pair(sum, is_first, R, a, p.velocity, other);
+        } else {
+          for (unsigned r = 0; r < Lanes::size; ++r)
+            if (lanes.broadcast(touching, r))
+              add_pair(sum, lanes.broadcast(is_first, r), R, broadcast_action(lanes, a, r), p.velocity,
+                       lanes.broadcast(other, r));
+        }
       }
+      if (lanes.rank() != 0) return;
       const ParticleNext nx = finish_particle(p, i, sum, h, T_env, dt);
       x_next[i] = nx.x;
       v_next[i] = nx.v;
@@ -644,7 +692,7 @@ class Simulation {
         T_next[i] = nx.T;
         kappa_next[i] = nx.kappa;
       }
-    });
+    }, typename Schedule::launch{});
     particles_.position.swap(position_next_);
     particles_.velocity.swap(velocity_next_);
     particles_.angular_velocity.swap(spin_next_);

@@ -7,9 +7,11 @@
 #pragma once
 
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <thrust/copy.h>
@@ -23,6 +25,7 @@
 #include <thrust/sort.h>
 #include <thrust/transform_reduce.h>
 
+#include "tms/concepts.hpp"
 #include "tms/config.hpp"
 #include "tms/core/schedule.hpp"
 
@@ -36,8 +39,11 @@ struct Cuda {
 #endif
   template <class T>
   using vector = thrust::device_vector<T>;
-  // Memory bandwidth bounds a GPU step: evaluate each pair twice rather than store and re-read it.
-  using schedule = FusedSchedule;
+  // Evaluate each pair twice rather than store and re-read it, with the pass's registers capped at 128
+  // (256 threads x 2 blocks per SM: 16 resident warps instead of 8). Measured against the other shapes
+  // by the BM_*_<shape> benchmarks; benchmarks/RESULTS.md has the numbers (and why several lanes per
+  // particle are not the default yet).
+  using schedule = BasicFusedSchedule<LaunchShape<256, 2>>;
 };
 
 template <class T>
@@ -67,6 +73,13 @@ __global__ void for_each_index(std::size_t n, F f) {
   const std::size_t i = static_cast<std::size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
   if (i < n) f(i);
 }
+// The same with __launch_bounds__: at most Threads per block, and registers capped so that MinBlocks
+// blocks fit on one multiprocessor (heavy kernels trade registers for resident warps).
+template <unsigned Threads, unsigned MinBlocks, class F>
+__global__ void __launch_bounds__(Threads, MinBlocks) for_each_index_bounded(std::size_t n, F f) {
+  const std::size_t i = static_cast<std::size_t>(blockIdx.x) * blockDim.x + threadIdx.x;
+  if (i < n) f(i);
+}
 inline void check_launch(const char* what) {
   const cudaError_t e = cudaGetLastError();
   if (e != cudaSuccess) throw std::runtime_error(std::string("tms::Cuda: ") + what + ": " + cudaGetErrorString(e));
@@ -79,6 +92,60 @@ void parallel_for(const Cuda&, std::size_t n, F f) {
   constexpr unsigned block = 256;
   const std::size_t grid = (n + block - 1) / block;
   detail::for_each_index<<<static_cast<unsigned>(grid), block>>>(n, f);
+  detail::check_launch("kernel launch");
+}
+template <class F, unsigned Threads, unsigned MinBlocks, unsigned Lanes>
+void parallel_for(const Cuda&, std::size_t n, F f, LaunchShape<Threads, MinBlocks, Lanes>) {
+  if (n == 0) return;
+  const std::size_t grid = (n + Threads - 1) / Threads;
+  if constexpr (MinBlocks == 0) detail::for_each_index<<<static_cast<unsigned>(grid), Threads>>>(n, f);
+  else detail::for_each_index_bounded<Threads, MinBlocks><<<static_cast<unsigned>(grid), Threads>>>(n, f);
+  detail::check_launch("kernel launch");
+}
+
+// Lanes consecutive threads of a warp per item (tms/concepts.hpp: parallel_for_lanes).
+template <unsigned Lanes>
+struct WarpLanes {
+  static constexpr unsigned size = Lanes;
+  unsigned lane;  // rank within the item
+  unsigned mask;  // the item's lanes within the warp
+  TMS_HD TMS_INLINE unsigned rank() const { return lane; }
+  // Lane `source`'s value (double, int or bool) in every lane of the item.
+  template <class T>
+  TMS_HD TMS_INLINE T broadcast(T x, unsigned source) const {
+#if defined(__CUDA_ARCH__)
+    if constexpr (std::is_same_v<T, bool>) return __shfl_sync(mask, static_cast<int>(x), source, Lanes) != 0;
+    else return __shfl_sync(mask, x, source, Lanes);
+#else
+    (void)source;
+    return x;
+#endif
+  }
+};
+
+template <unsigned Lanes>
+struct lanes_of<Cuda, Lanes> {
+  using type = WarpLanes<Lanes>;
+};
+
+namespace detail {
+// All lanes of an item exist or none does (Lanes divides the warp size and the block size), so every
+// shuffle of WarpLanes::sum has its full mask.
+template <unsigned Threads, unsigned MinBlocks, unsigned Lanes, class F>
+__global__ void __launch_bounds__(Threads, MinBlocks > 0 ? MinBlocks : 1) for_each_item_lanes(std::size_t n, F f) {
+  const std::size_t t = static_cast<std::size_t>(blockIdx.x) * Threads + threadIdx.x;
+  const std::size_t i = t / Lanes;
+  const unsigned lane = static_cast<unsigned>(t % Lanes);
+  const unsigned mask = Lanes == 32 ? 0xffffffffu : ((1u << Lanes) - 1u) << ((threadIdx.x % 32u) & ~(Lanes - 1u));
+  if (i < n) f(i, WarpLanes<Lanes>{lane, mask});
+}
+}  // namespace detail
+
+template <class F, unsigned Threads, unsigned MinBlocks, unsigned Lanes>
+void parallel_for_lanes(const Cuda&, std::size_t n, F f, LaunchShape<Threads, MinBlocks, Lanes>) {
+  if (n == 0) return;
+  const std::size_t grid = (n * Lanes + Threads - 1) / Threads;
+  detail::for_each_item_lanes<Threads, MinBlocks, Lanes><<<static_cast<unsigned>(grid), Threads>>>(n, f);
   detail::check_launch("kernel launch");
 }
 #else
@@ -114,6 +181,73 @@ double reduce_sum(const Cuda&, std::size_t n, F f) {
                                   thrust::plus<double>());
 }
 
+#if defined(__CUDACC__) && THRUST_DEVICE_SYSTEM == THRUST_DEVICE_SYSTEM_CUDA
+namespace detail {
+// An order-preserving map of doubles onto 64-bit unsigned integers (negative values mirrored below the
+// positive ones, NaN above +inf), so that a maximum over doubles is an atomicMax over integers: exact,
+// and the same whatever order the updates land in.
+__device__ inline unsigned long long ordered_bits(double x) {
+  const unsigned long long b = static_cast<unsigned long long>(__double_as_longlong(x));
+  return (b >> 63) ? ~b : (b | 0x8000000000000000ull);
+}
+inline double from_ordered_bits(unsigned long long u) {
+  const unsigned long long b = (u >> 63) ? (u & 0x7fffffffffffffffull) : ~u;
+  double x;
+  std::memcpy(&x, &b, sizeof x);
+  return x;
+}
+// Block-wide maximum of f(i) over a grid-stride range, then one atomicMax per block.
+template <unsigned Threads, class F>
+__global__ void __launch_bounds__(Threads) max_kernel(std::size_t n, F f, unsigned long long* out) {
+  unsigned long long m = 0;  // below every mapped double
+  const std::size_t stride = static_cast<std::size_t>(gridDim.x) * Threads;
+  for (std::size_t i = static_cast<std::size_t>(blockIdx.x) * Threads + threadIdx.x; i < n; i += stride) {
+    const unsigned long long v = ordered_bits(static_cast<double>(f(i)));
+    m = v > m ? v : m;
+  }
+  for (int offset = 16; offset > 0; offset /= 2) {
+    const unsigned long long o = __shfl_down_sync(0xffffffffu, m, offset);
+    m = o > m ? o : m;
+  }
+  __shared__ unsigned long long warp_max[Threads / 32];
+  if (threadIdx.x % 32 == 0) warp_max[threadIdx.x / 32] = m;
+  __syncthreads();
+  if (threadIdx.x == 0) {
+    for (unsigned w = 1; w < Threads / 32; ++w) m = warp_max[w] > m ? warp_max[w] : m;
+    atomicMax(out, m);
+  }
+}
+// One 8-byte device word and the multiprocessor count, set up on first use (the current device).
+struct MaxScratch {
+  unsigned long long* word = nullptr;
+  int multiprocessors = 1;
+  MaxScratch() {
+    int device = 0;
+    cudaGetDevice(&device);
+    cudaDeviceGetAttribute(&multiprocessors, cudaDevAttrMultiProcessorCount, device);
+    if (cudaMalloc(&word, sizeof *word) != cudaSuccess) throw std::runtime_error("tms::Cuda: reduce_max: cudaMalloc failed");
+  }
+};
+}  // namespace detail
+
+// Largest f(i): one kernel with a per-block atomicMax on the order-preserving bits (exact, so the result
+// does not depend on the order of the blocks) and one 8-byte copy; no temporary allocation per call.
+// A NaN anywhere gives NaN.
+template <class F>
+double reduce_max(const Cuda&, std::size_t n, F f) {
+  if (n == 0) return -std::numeric_limits<double>::infinity();
+  static detail::MaxScratch scratch;
+  constexpr unsigned threads = 256;
+  const std::size_t wanted = (n + threads - 1) / threads, most = 4 * static_cast<std::size_t>(scratch.multiprocessors);
+  cudaMemsetAsync(scratch.word, 0, sizeof *scratch.word);
+  detail::max_kernel<threads><<<static_cast<unsigned>(wanted < most ? wanted : most), threads>>>(n, f, scratch.word);
+  detail::check_launch("reduce_max");
+  unsigned long long u = 0;
+  if (cudaMemcpy(&u, scratch.word, sizeof u, cudaMemcpyDeviceToHost) != cudaSuccess)
+    throw std::runtime_error("tms::Cuda: reduce_max: copy of the result failed");
+  return detail::from_ordered_bits(u);
+}
+#else
 template <class F>
 double reduce_max(const Cuda&, std::size_t n, F f) {
   if (n == 0) return -std::numeric_limits<double>::infinity();
@@ -121,6 +255,7 @@ double reduce_max(const Cuda&, std::size_t n, F f) {
                                   thrust::counting_iterator<std::size_t>(n), detail::AsDouble<F>{f},
                                   -std::numeric_limits<double>::infinity(), detail::MaxOp{});
 }
+#endif
 
 template <class F>
 double reduce_min(const Cuda& b, std::size_t n, F f) {
