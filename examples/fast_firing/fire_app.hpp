@@ -38,6 +38,7 @@
 #include <tms/contact/timescales.hpp>
 #include <tms/contact/tms_law.hpp>
 #include <tms/io/atomic_file.hpp>
+#include <tms/io/background_writer.hpp>
 #include <tms/io/checkpoint.hpp>
 #include <tms/io/particle_csv.hpp>
 #include <tms/io/scenario.hpp>
@@ -588,6 +589,9 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   const std::size_t bins = static_cast<std::size_t>(o.histogram_bins);
   const double section_half = 2.0 * R0;  // two particle layers: |y - y_axis| <= 2 R0
 
+  // Snapshots, the CSV files and checkpoints are written in order on a second thread while the run steps
+  // on (tms/io/background_writer.hpp); the run drains it before it reports its outputs consistent.
+  tms::BackgroundWriter writer;
   auto record = [&](std::size_t step, bool series, bool profile, bool vtu, bool csv) {
     // a series row needs positions, radii, temperatures and flags; snapshots need every field
     const tms::ParticleSet p = vtu || csv ? sim.particles() : sim.particle_geometry();
@@ -638,26 +642,34 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
         const auto z = tms::coordination_numbers(p.size(), recs);
         f.coordination.assign(z.begin(), z.end());
         f.neck_ratio = tms::particle_neck_ratios(p, recs);
-        tms::write_vtu(dir / (std::string(name) + ".vtu"), p, f);
+        writer.submit([path = dir / (std::string(name) + ".vtu"), p, f = std::move(f)] { tms::write_vtu(path, p, f); });
         st.snapshots.push_back({t, std::string(name) + ".vtu"});
       }
-      if (csv) tms::io::write_particle_csv(dir / (std::string(name) + ".csv"), p);
+      if (csv) writer.submit([path = dir / (std::string(name) + ".csv"), p] { tms::io::write_particle_csv(path, p); });
     }
     return ob;
   };
 
+  // The tables so far and the PVD index, after the snapshots queued before them.
   auto flush = [&]() {
-    tms::write_file_atomic(dir / "series.csv", std::string(series_header) + st.series);
-    tms::write_file_atomic(dir / "profiles.csv",
-                           "time_s,probe,distance,temperature_K,coordination,neck_ratio,relative_density,particles\n" + st.profiles);
-    tms::write_file_atomic(dir / "neck_histogram.csv", "time_s,neck_ratio_low,neck_ratio_high,contacts\n" + st.histograms);
-    tms::write_file_atomic(dir / "section.csv", "time_s,x_m,z_m,radius_m,temperature_K,relative_density_neck\n" + st.section);
-    if (!st.pores.empty())
-      tms::write_file_atomic(dir / "defects.csv",
-                             "time_s,pore,radius_m,empty_sphere_radius_m,void_volume_m3,void_fraction\n" + st.defects);
-    tms::write_pvd(dir / "particles.pvd", st.snapshots);
+    writer.submit([dir, series = st.series, profiles = st.profiles, histograms = st.histograms, section = st.section,
+                   defects = st.pores.empty() ? std::string() : st.defects, pores = !st.pores.empty(), snapshots = st.snapshots] {
+      tms::write_file_atomic(dir / "series.csv", std::string(series_header) + series);
+      tms::write_file_atomic(dir / "profiles.csv",
+                             "time_s,probe,distance,temperature_K,coordination,neck_ratio,relative_density,particles\n" + profiles);
+      tms::write_file_atomic(dir / "neck_histogram.csv", "time_s,neck_ratio_low,neck_ratio_high,contacts\n" + histograms);
+      tms::write_file_atomic(dir / "section.csv", "time_s,x_m,z_m,radius_m,temperature_K,relative_density_neck\n" + section);
+      if (pores)
+        tms::write_file_atomic(dir / "defects.csv",
+                               "time_s,pore,radius_m,empty_sphere_radius_m,void_volume_m3,void_fraction\n" + defects);
+      tms::write_pvd(dir / "particles.pvd", snapshots);
+    });
   };
-  auto save_checkpoint = [&]() { tms::write_checkpoint(checkpoint_path, sim.checkpoint(), sig, st.serialise()); };
+  auto save_checkpoint = [&]() {
+    writer.submit([path = checkpoint_path, cp = sim.checkpoint(), sig, blob = st.serialise()] {
+      tms::write_checkpoint(path, cp, sig, blob);
+    });
+  };
 
   // ---- run ----------------------------------------------------------------------------------------
   interrupt_requested.store(0);
@@ -670,6 +682,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   if (sim.step_count() == 0) {
     record(0, true, profile_steps.count(0) > 0, true, csv_every > 0);
     flush();
+    writer.drain();  // a bad output folder fails here, before the first step
   }
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
@@ -710,6 +723,11 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
       err << line << std::flush;
     }
   }
+  {  // every queued file complete before the run reports anything (time waited counts as outputs)
+    const auto d0 = std::chrono::steady_clock::now();
+    writer.drain();
+    output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double steps_run = static_cast<double>(sim.step_count() - first_step);
   char timing[256];
@@ -727,6 +745,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   if (end_step == 0 || sim.step_count() == first_step) {  // nothing ran (resumed a finished run)
     flush();
     save_checkpoint();
+    writer.drain();
   }
 
   // ---- summary and plots ------------------------------------------------------------------------

@@ -1,5 +1,5 @@
 // Particle CSV files: an exact round trip, atomic writes, and malformed input reported with the file
-// name and the line number.
+// name and the line number. The background writer of the output files: order and errors.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -9,10 +9,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <future>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "tms/io/background_writer.hpp"
 #include "tms/io/particle_csv.hpp"
 
 namespace tms_test_csv {
@@ -136,4 +139,28 @@ TEST_CASE("particle CSV: malformed input names the file and the line") {
   tms::ParticleSet bad;
   bad.add({0, 0, std::nan("")}, 1.0);
   CHECK_THROWS_AS((void)tms::io::format_particle_csv(bad), std::invalid_argument);
+}
+
+TEST_CASE("BackgroundWriter: jobs run in order; a failed job's error reaches the caller and drops what follows") {
+  std::vector<int> done;  // touched by the worker only until drain() returns
+  tms::BackgroundWriter w;
+  for (int k = 0; k < 200; ++k) w.submit([&done, k] { done.push_back(k); });
+  w.drain();
+  REQUIRE(done.size() == 200);
+  for (int k = 0; k < 200; ++k) CHECK(done[k] == k);
+  CHECK(w.pending() == 0);
+
+  bool after = false;
+  std::promise<void> gate;  // holds the worker so that both jobs below are queued before the failure
+  std::shared_future<void> open = gate.get_future().share();
+  w.submit([open] { open.wait(); });
+  w.submit([] { throw std::runtime_error("disk full"); });
+  w.submit([&after] { after = true; });  // queued behind the failure: dropped, its file left alone
+  gate.set_value();
+  CHECK_THROWS_WITH_AS(w.drain(), "disk full", std::runtime_error);
+  CHECK_FALSE(after);
+  // the error is reported once; the writer takes new jobs afterwards
+  w.submit([&after] { after = true; });
+  w.drain();
+  CHECK(after);
 }
