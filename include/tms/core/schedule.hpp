@@ -13,7 +13,8 @@ namespace tms {
 
 // A pass over the listed pairs evaluates each pair once and stores its result (force, torque term,
 // heat, damping) per pair; a pass over particles gathers them and integrates. Fewest floating-point
-// operations, the most memory traffic (about 100 B written and read twice per pair): the host default.
+// operations, the most memory traffic (64 B per touching pair written and read twice, 40 B more for
+// a damped one): the host default.
 // Launch: the LaunchShape of both passes (tms/concepts.hpp; CUDA reads it, host backends ignore it).
 template <class Launch = LaunchShape<>>
 struct BasicGatherSchedule {

@@ -230,7 +230,7 @@ class Simulation {
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
     return particles_.memory_bytes() + list_.memory_bytes() +
-           allocated_bytes(state_, active_, map_, pair_action_, velocity_next_, pair_conductance_, position_next_,
+           allocated_bytes(state_, active_, map_, pair_action_, pair_dashpot_, velocity_next_, pair_conductance_, position_next_,
                            spin_next_, temperature_next_, conductivity_next_, state_next_, active_next_);
   }
 
@@ -397,6 +397,7 @@ class Simulation {
       return;
     }
     pair_action_.resize(np);
+    if constexpr (implicit) pair_dashpot_.resize(np);
   }
 
   // Builds the list; carries contact state over by pair. At the start, every touching pair gets
@@ -457,6 +458,14 @@ class Simulation {
     Vec3 normal;                                         // n, from i to j
   };
   using PairAction = std::conditional_t<implicit, PairActionImplicit, PairActionExplicit>;
+  // The gather schedule stores a pair's action in two records: the part every touching pair has (64 B,
+  // one cache line) and the implicit dashpot (40 B), which only damped (sintering) pairs write and the
+  // gather reads. The contact's activity flag says which: 0 open, 1 touching, 2 touching with damping.
+  struct PairDashpot {
+    double normal_damping = 0, tangential_damping = 0;
+    Vec3 normal;
+  };
+  static constexpr unsigned char touching_flag = 1, damped_flag = 2;
 
   // Evaluates listed pair (i, j) with its state s (active: s holds a contact's history); returns false
   // when the pair does not touch (nothing acts, s is left alone).
@@ -571,15 +580,45 @@ class Simulation {
     const double dt = config_.time_step;
     state_type* st = raw(state_);
     unsigned char* act = raw(active_);
-    PairAction* out = raw(pair_action_);
+    PairActionExplicit* out = raw(pair_action_);
+    PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
     parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+      (void)out_dashpot;  // nvcc: capture before use inside if constexpr
       PairAction a;
       state_type s = st[k];
       const bool touching = evaluate_pair(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a);
-      if (touching) st[k] = s;
-      act[k] = touching ? 1 : 0;
-      out[k] = a;
+      unsigned char flag = 0;
+      if (touching) {
+        st[k] = s;
+        out[k] = a;  // the common part
+        flag = touching_flag;
+        if constexpr (implicit)
+          if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic pairs add no dashpot
+            out_dashpot[k] = {a.normal_damping, a.tangential_damping, a.normal};
+            flag = damped_flag;
+          }
+      }
+      act[k] = flag;
     }, typename Schedule::launch{});
+  }
+
+  // A touching pair's stored action (GatherSchedule): its common record, and its dashpot where it has one.
+  static TMS_HD TMS_INLINE PairAction load_action(const PairActionExplicit* stored, const PairDashpot* dashpot,
+                                                  const unsigned char* flag, int k) {
+    PairAction a;
+    static_cast<PairActionExplicit&>(a) = stored[k];
+    if constexpr (implicit) {
+      if (flag[k] == damped_flag) {
+        const PairDashpot d = dashpot[k];
+        a.normal_damping = d.normal_damping;
+        a.tangential_damping = d.tangential_damping;
+        a.normal = d.normal;
+      }
+    } else {
+      (void)dashpot;
+      (void)flag;
+    }
+    return a;
   }
 
   // GatherSchedule, pass 2: every particle gathers its stored pair results and is integrated.
@@ -590,7 +629,8 @@ class Simulation {
     const double dt = config_.time_step;
     const Vec3 gravity = config_.gravity;
     const double T_env = environment_temperature_;
-    const PairAction* stored = raw(pair_action_);
+    const PairActionExplicit* stored = raw(pair_action_);
+    const PairDashpot* stored_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
     const unsigned char* touching = raw(active_);  // set by pair_kernel this step: open pairs add nothing
     // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
     if constexpr (implicit) velocity_next_.resize(p.size);
@@ -602,10 +642,10 @@ class Simulation {
       ParticleSums sum;
       sum.force = p.mass[i] * gravity;
       for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k)  // i is `first`: receives the opposite
-        if (touching[k]) add_pair(sum, true, R, stored[k], p.velocity, l.second[k]);
+        if (touching[k]) add_pair(sum, true, R, load_action(stored, stored_dashpot, touching, k), p.velocity, l.second[k]);
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
         const int k = l.reverse_pairs[r];
-        if (touching[k]) add_pair(sum, false, R, stored[k], p.velocity, l.first[k]);
+        if (touching[k]) add_pair(sum, false, R, load_action(stored, stored_dashpot, touching, k), p.velocity, l.first[k]);
       }
       const ParticleNext nx = finish_particle(p, i, sum, h, T_env, dt);
       p.position[i] = nx.x;
@@ -759,7 +799,8 @@ class Simulation {
   vec<state_type> state_;
   vec<unsigned char> active_;
   vec<int> map_;
-  vec<PairAction> pair_action_;  // GatherSchedule: each listed pair's action of this step
+  vec<PairActionExplicit> pair_action_;  // GatherSchedule: each touching pair's action of this step
+  vec<PairDashpot> pair_dashpot_;         // ... and its implicit dashpot, for damped pairs
   vec<double> pair_conductance_;  // max_stable_heat_step's G_ij
   vec<Vec3> velocity_next_;
   // FusedSchedule's second buffers (the new particle and contact state of a step)
