@@ -689,6 +689,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   const std::size_t first_step = sim.step_count();
   bool interrupted = false, wall_limit = false;
   double output_seconds = 0;  // wall time spent observing and writing (the rest is stepping)
+  double observe_seconds = 0, checkpoint_seconds = 0;  // its parts: observables and snapshot data, checkpoint downloads
   Observation last{};
   while (sim.step_count() < end_step) {
     sim.step();
@@ -700,11 +701,17 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
     const bool csv = csv_every && (s % csv_every == 0 || at_end);
     const auto o0 = std::chrono::steady_clock::now();
     if (series || profile || vtu || csv) last = record(s, series, profile, vtu, csv);
+    const auto o1 = std::chrono::steady_clock::now();
+    observe_seconds += std::chrono::duration<double>(o1 - o0).count();
     wall_limit = opt.max_wall_time > 0 && std::chrono::duration<double>(o0 - wall0).count() >= opt.max_wall_time;
     const bool stop = interrupt_requested.load() != 0 || wall_limit ||
                       (opt.stop_after_steps && s - first_step >= opt.stop_after_steps);
     if ((checkpoint_every && s % checkpoint_every == 0) || vtu || at_end || stop) flush();
-    if ((checkpoint_every && s % checkpoint_every == 0) || at_end || stop) save_checkpoint();
+    if ((checkpoint_every && s % checkpoint_every == 0) || at_end || stop) {
+      const auto c0 = std::chrono::steady_clock::now();
+      save_checkpoint();
+      checkpoint_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+    }
     const auto now = std::chrono::steady_clock::now();
     output_seconds += std::chrono::duration<double>(now - o0).count();
     if (stop && !at_end) {
@@ -723,19 +730,22 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
       err << line << std::flush;
     }
   }
+  double wait_seconds = 0;
   {  // every queued file complete before the run reports anything (time waited counts as outputs)
     const auto d0 = std::chrono::steady_clock::now();
     writer.drain();
-    output_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+    wait_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - d0).count();
+    output_seconds += wait_seconds;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double steps_run = static_cast<double>(sim.step_count() - first_step);
-  char timing[256];
+  char timing[384];
   std::snprintf(timing, sizeof timing,
-                "tms-fire: wall %.1f s: stepping %.1f s (%.3g ms per step, %.3g particle-steps/s), outputs %.1f s\n", wall,
-                wall - output_seconds, steps_run > 0 ? 1e3 * (wall - output_seconds) / steps_run : 0.0,
+                "tms-fire: wall %.1f s: stepping %.1f s (%.3g ms per step, %.3g particle-steps/s), outputs %.1f s "
+                "(observables and snapshot data %.1f s, checkpoint downloads %.1f s, waiting for the writer %.1f s)\n",
+                wall, wall - output_seconds, steps_run > 0 ? 1e3 * (wall - output_seconds) / steps_run : 0.0,
                 wall > output_seconds ? steps_run * static_cast<double>(sim.size()) / (wall - output_seconds) : 0.0,
-                output_seconds);
+                output_seconds, observe_seconds, checkpoint_seconds, wait_seconds);
   if (interrupted) {
     err << timing << "tms-fire: " << (wall_limit ? "stopped at the wall-time limit" : "interrupted") << " at t = " << sim.time()
         << " s (step " << sim.step_count() << "); outputs and checkpoint are consistent. Continue with: tms-fire --resume "
