@@ -130,7 +130,7 @@ struct lanes_of<Cuda, Lanes> {
 
 namespace detail {
 // All lanes of an item exist or none does (Lanes divides the warp size and the block size), so every
-// shuffle of WarpLanes::sum has its full mask.
+// shuffle of WarpLanes::broadcast has its full mask.
 template <unsigned Threads, unsigned MinBlocks, unsigned Lanes, class F>
 __global__ void __launch_bounds__(Threads, MinBlocks > 0 ? MinBlocks : 1) for_each_item_lanes(std::size_t n, F f) {
   const std::size_t t = static_cast<std::size_t>(blockIdx.x) * Threads + threadIdx.x;
