@@ -5,7 +5,10 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <functional>
 #include <numbers>
 #include <vector>
 
@@ -141,4 +144,45 @@ TEST_CASE("observables: probe averages of a known temperature field") {
   CHECK(prof[2].temperature == doctest::Approx(1000).epsilon(1e-9));
   for (std::size_t k = 1; k < 5; ++k) CHECK(prof[k].temperature > prof[k - 1].temperature);
   CHECK(prof[2].coordination == doctest::Approx(6.0).epsilon(0.2));
+}
+
+TEST_CASE("observables: the sample's size is the mean of the k most extreme particles, exactly") {
+  // A reference written the plain way (sort every value, sum the k largest from the top) against the
+  // streaming selection of sample_dimensions: the same bits, on a cylinder of 20,000 random particles.
+  tms::ParticleSet p;
+  std::uint64_t state = 12345;
+  auto uniform = [&] {  // a fixed LCG, so the test does not depend on the library's generator
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<double>(state >> 11) * 0x1.0p-53 * 2.0 - 1.0;
+  };
+  while (p.size() < 20000) {
+    const double x = uniform(), y = uniform(), z = uniform();
+    if (x * x + y * y <= 1) p.add({x * 1e-5, y * 1e-5, z * 1e-5}, 1e-7 * (1.0 + 0.2 * uniform()));
+  }
+  p.complete();
+  auto mean_of_largest = [](std::vector<double> v, std::size_t k) {
+    std::sort(v.begin(), v.end(), std::greater<double>());
+    double s = 0;
+    for (std::size_t i = 0; i < k; ++i) s += v[i];
+    return s / static_cast<double>(k);
+  };
+  const std::size_t n = p.size(), k = tms::extreme_count(n);
+  double cx = 0, cy = 0, zlo = p.position[0].z, zhi = zlo;
+  std::vector<double> top, bottom, ring;
+  for (std::size_t i = 0; i < n; ++i) {
+    cx += p.position[i].x, cy += p.position[i].y;
+    zlo = std::min(zlo, p.position[i].z), zhi = std::max(zhi, p.position[i].z);
+    top.push_back(p.position[i].z + p.radius[i]);
+    bottom.push_back(-(p.position[i].z - p.radius[i]));
+  }
+  cx /= static_cast<double>(n), cy /= static_cast<double>(n);
+  const double zmid = 0.5 * (zlo + zhi), half = 0.1 * (zhi - zlo);
+  for (std::size_t i = 0; i < n; ++i)
+    if (std::abs(p.position[i].z - zmid) <= half)
+      ring.push_back(std::hypot(p.position[i].x - cx, p.position[i].y - cy) + p.radius[i]);
+  const tms::SampleDimensions d = tms::sample_dimensions(p);
+  CHECK(d.height == mean_of_largest(top, k) + mean_of_largest(bottom, k));
+  CHECK(d.diameter == 2.0 * mean_of_largest(ring, tms::extreme_count(ring.size())));
+  CHECK(ring.size() > 1000);
+  CHECK(d.diameter == doctest::Approx(2e-5).epsilon(0.02));
 }
