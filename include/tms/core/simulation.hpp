@@ -444,9 +444,8 @@ class Simulation {
       if (!at_start && config_.check_heat_stability) check_heat_step();
   }
 
-  // What one touching pair does this step, as both schedules sum it (and the gather schedule stores
-  // per pair, as one record: the gather's scattered reads of the transposed row touch two cache lines,
-  // not one per field).
+  // What one touching pair does this step, as both schedules sum it (the gather schedule stores it per
+  // pair, in the two records below).
   struct PairActionExplicit {
     Vec3 force;               // on j [N] (i gets the opposite)
     Vec3 torque_direction;    // n x F_t [N]: each particle's torque is -(R - delta/2) times this
@@ -474,7 +473,6 @@ class Simulation {
                                               state_type& s, PairAction& a) {
     ContactGeometry g;
     pair_overlap(p, i, j, g);
-    if constexpr (implicit) a.normal = g.normal;
     if (!(g.overlap > 0)) return false;
     complete_geometry(p, i, j, dt, g);
     if (!active) s = Law::initial_state(law, g, false);
@@ -486,6 +484,7 @@ class Simulation {
     if constexpr (implicit) {
       a.normal_damping = f.normal_damping;
       a.tangential_damping = f.tangential_damping;
+      a.normal = g.normal;
     }
     return true;
   }
@@ -710,7 +709,7 @@ class Simulation {
           touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
           if (is_first) {
             st_next[k] = s;
-            act_next[k] = touching ? 1 : 0;
+            act_next[k] = touching ? touching_flag : 0;
           }
           other = is_first ? a_j : a_i;
         }

@@ -86,14 +86,6 @@ inline void check_launch(const char* what) {
 }
 }  // namespace detail
 
-template <class F>
-void parallel_for(const Cuda&, std::size_t n, F f) {
-  if (n == 0) return;
-  constexpr unsigned block = 256;
-  const std::size_t grid = (n + block - 1) / block;
-  detail::for_each_index<<<static_cast<unsigned>(grid), block>>>(n, f);
-  detail::check_launch("kernel launch");
-}
 template <class F, unsigned Threads, unsigned MinBlocks, unsigned Lanes>
 void parallel_for(const Cuda&, std::size_t n, F f, LaunchShape<Threads, MinBlocks, Lanes>) {
   if (n == 0) return;
@@ -101,6 +93,11 @@ void parallel_for(const Cuda&, std::size_t n, F f, LaunchShape<Threads, MinBlock
   if constexpr (MinBlocks == 0) detail::for_each_index<<<static_cast<unsigned>(grid), Threads>>>(n, f);
   else detail::for_each_index_bounded<Threads, MinBlocks><<<static_cast<unsigned>(grid), Threads>>>(n, f);
   detail::check_launch("kernel launch");
+}
+// 256 threads per block, no register request.
+template <class F>
+void parallel_for(const Cuda& b, std::size_t n, F f) {
+  parallel_for(b, n, f, LaunchShape<>{});
 }
 
 // Lanes consecutive threads of a warp per item (tms/concepts.hpp: parallel_for_lanes).
