@@ -32,6 +32,7 @@
 #include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
+#include <tms/analysis/particle_sums.hpp>
 #include <tms/analysis/profiles.hpp>
 #include <tms/analysis/shrinkage.hpp>
 #include <tms/contact/regime.hpp>
@@ -357,38 +358,28 @@ struct RunState {
   }
 };
 
-// One series row. The contact observables are reduced on the simulation's backend (contact_sums.hpp):
-// a series row at a million particles must not download the contact list.
+// One series row, reduced on the simulation's backend (contact_sums.hpp, particle_sums.hpp): a series
+// row at a million particles downloads neither the particles nor the contact list, only scalars.
 template <class Sim>
-Observation observe(const Sim& sim, const tms::ParticleSet& p, const RunState& st, double time, double furnace, double R0) {
+Observation observe(const Sim& sim, const RunState& st, double time, double furnace, double R0) {
   Observation o;
   o.time = time;
   o.furnace = furnace;
   o.kinetic = sim.kinetic_energy();
-  o.dims = tms::sample_dimensions(p);
-  o.centre = tms::probe_average(p, p.temperature, o.dims.centre, 2.0 * R0);
-  if (!std::isfinite(o.centre)) {  // no particle near the centre (a pore there): the nearest one
-    double best = HUGE_VAL;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (const double d = tms::norm(p.position[i] - o.dims.centre); d < best) best = d, o.centre = p.temperature[i];
-  }
-  double ws = 0, ts = 0, so = 0;
-  std::size_t no = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double v = p.radius[i] * p.radius[i] * p.radius[i];
-    ws += v, ts += v * p.temperature[i];
-    if (p.flags[i] & tms::flag::outer) so += p.temperature[i], ++no;
-  }
-  o.mean = ts / ws;
-  o.surface = no ? so / static_cast<double>(no) : o.mean;
+  o.dims = tms::sample_dimensions(sim);
+  o.centre = tms::probe_average_temperature(sim, o.dims.centre, 2.0 * R0);
+  // no particle near the centre (a pore there): the nearest one's
+  if (!std::isfinite(o.centre)) o.centre = tms::nearest_particle_temperature(sim, o.dims.centre);
+  const tms::TemperatureSums ts = tms::temperature_sums(sim);
+  o.mean = ts.mean;
+  o.surface = ts.outer_mean;
   const tms::ContactSums cs = tms::contact_sums(sim);
   const tms::NeckStatistics ns = cs.necks();
   o.coordination = ns.mean_coordination;
   o.neck_ratio = ns.mean_neck_ratio;
   o.density_bulk = tms::bulk_relative_density(st.initial_density, st.initial.volume, o.dims.volume);
   o.density_neck = tms::neck_relative_density(st.initial_density, ns.mean_neck_ratio_squared);
-  const double probe = 0.25 * o.dims.diameter;
-  o.density_local = tms::local_solid_fraction(p, tms::probe_lens_volume(sim, o.dims.centre, probe), o.dims.centre, probe);
+  o.density_local = tms::local_solid_fraction(sim, o.dims.centre, 0.25 * o.dims.diameter);
   o.rate = st.last_time >= 0 && time > st.last_time ? (o.density_bulk - st.last_density) / (time - st.last_time) : 0.0;
   o.radial = tms::radial_shrinkage(st.initial, o.dims);
   o.axial = tms::axial_shrinkage(st.initial, o.dims);
@@ -569,7 +560,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   if (!resuming) {
     const tms::ParticleSet p0 = sim.particles();
     const auto recs0 = sim.contacts();
-    st.initial = tms::sample_dimensions(p0);
+    st.initial = tms::sample_dimensions(sim);  // as every series row measures it
     st.initial_density = tms::solid_volume(p0, recs0) / st.initial.volume;
   }
 
@@ -593,21 +584,20 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   // on (tms/io/background_writer.hpp); the run drains it before it reports its outputs consistent.
   tms::BackgroundWriter writer;
   auto record = [&](std::size_t step, bool series, bool profile, bool vtu, bool csv) {
-    // a series row needs positions, radii, temperatures and flags; snapshots need every field
-    const tms::ParticleSet p = vtu || csv ? sim.particles() : sim.particle_geometry();
-    // the contact list comes to the host only for the outputs that need every contact
+    // a series row comes from backend reductions; the particles come to the host only for profiles
+    // and snapshots, the contact list only for the outputs that need every contact
+    const tms::ParticleSet p = vtu || csv ? sim.particles() : profile ? sim.particle_geometry() : tms::ParticleSet{};
     const auto recs = profile || vtu ? sim.contacts() : decltype(sim.contacts()){};
     const double t = sim.time();
-    const Observation ob = observe(sim, p, st, t, furnace.temperature(t), R0);
+    const Observation ob = observe(sim, st, t, furnace.temperature(t), R0);
     if (series) {
       st.series += series_row(ob);
       st.last_density = ob.density_bulk;
       st.last_time = t;
       for (std::size_t k = 0; k < st.pores.size(); ++k) {
         const auto& q = st.pores[k];
-        double empty = HUGE_VAL;
-        for (std::size_t i = 0; i < p.size(); ++i) empty = std::min(empty, tms::norm(p.position[i] - q.centre) - p.radius[i]);
-        const double solid = tms::local_solid_fraction(p, tms::probe_lens_volume(sim, q.centre, q.radius), q.centre, q.radius);
+        const double empty = tms::nearest_surface_distance(sim, q.centre);
+        const double solid = tms::local_solid_fraction(sim, q.centre, q.radius);
         st.defects += detail::g(t) + "," + std::to_string(k) + "," + detail::g(q.radius) + "," + detail::g(std::max(0.0, empty)) + "," +
                       detail::g((1.0 - solid) * tms::sphere_volume(q.radius)) + "," + detail::g(1.0 - solid) + "\n";
       }
@@ -759,14 +749,13 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   }
 
   // ---- summary and plots ------------------------------------------------------------------------
-  const tms::ParticleSet pf = sim.particles();
-  const Observation fin = observe(sim, pf, st, sim.time(), furnace.temperature(sim.time()), R0);
+  const Observation fin = observe(sim, st, sim.time(), furnace.temperature(sim.time()), R0);
   char summary[512];
   std::snprintf(summary, sizeof summary,
                 "tms-fire: done, %zu particles, t = %.1f s in %.1f s wall (%.0f steps/s). Final: centre %.1f K, relative "
                 "density %.4f (bulk) %.4f (local) %.4f (neck), coordination %.2f, r_c/R %.3f, radial shrinkage %.2f %%, "
                 "axial %.2f %%\n",
-                pf.size(), sim.time(), wall, wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0,
+                sim.size(), sim.time(), wall, wall > 0 ? static_cast<double>(sim.step_count() - first_step) / wall : 0.0,
                 fin.centre, fin.density_bulk, fin.density_local, fin.density_neck, fin.coordination, fin.neck_ratio,
                 100 * fin.radial, 100 * fin.axial);
   out << summary << timing;

@@ -1,6 +1,7 @@
-// The contact observables reduced on the backend (tms/analysis/contact_sums.hpp) against the host
-// functions over the downloaded contact list (necks.hpp, density.hpp, regime.hpp), on a TMS firing
-// with both regimes present.
+// The contact and particle observables reduced on the backend (tms/analysis/contact_sums.hpp,
+// particle_sums.hpp) against the host functions over the downloaded particles and contact list
+// (necks.hpp, density.hpp, regime.hpp, shrinkage.hpp, profiles.hpp), on a TMS firing with both regimes
+// present, and the sample's size on larger samples with and without ties.
 #pragma once
 
 #include <doctest/doctest.h>
@@ -10,9 +11,12 @@
 #include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
 #include <tms/analysis/necks.hpp>
+#include <tms/analysis/particle_sums.hpp>
+#include <tms/analysis/profiles.hpp>
 #include <tms/analysis/shrinkage.hpp>
 #include <tms/backend/openmp.hpp>  // after the library headers on purpose: the order must not matter
 
+#include "cases/test_core_mechanics.hpp"  // random_cloud
 #include "cases/test_core_schedule.hpp"  // green_body_across_t_min
 
 TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables of the contact list", B,
@@ -47,4 +51,72 @@ TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables 
   CHECK(local == doctest::Approx(tms::local_solid_fraction(p, recs, d.centre, probe)).epsilon(1e-12));
   CHECK(local > 0.5);
   CHECK(local < 0.8);
+}
+
+TEST_CASE_TEMPLATE("particle_sums: backend reductions equal the host observables of the particles", B, TMS_TEST_BACKENDS) {
+  using Law = tms::TmsContact<>;
+  const Law::Params law = Law::make();
+  const tms::ParticleSet green = tms_test_schedule::green_body_across_t_min<B>(law.selector.minimum_temperature);
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  tms::Simulation<B, Law> sim(B{}, green, law, {}, cfg);
+  sim.run(300);
+  const tms::ParticleSet p = sim.particles();
+  const auto recs = sim.contacts();
+  const tms::SampleDimensions host = tms::sample_dimensions(p), dev = tms::sample_dimensions(sim);
+  CHECK(dev.height == host.height);  // extremes and the same sums over the same values
+  CHECK(dev.diameter == doctest::Approx(host.diameter).epsilon(1e-13));
+  CHECK(dev.centre.x == doctest::Approx(host.centre.x).epsilon(1e-12));
+  CHECK(dev.centre.z == host.centre.z);
+  CHECK(dev.volume == doctest::Approx(host.volume).epsilon(1e-12));
+  const double R = p.radius[0];
+  for (const double probe : {2.0 * R, 0.3 * host.diameter}) {
+    CHECK(tms::probe_average_temperature(sim, host.centre, probe) ==
+          doctest::Approx(tms::probe_average(p, p.temperature, host.centre, probe)).epsilon(1e-12));
+    CHECK(tms::local_solid_fraction(sim, host.centre, probe) ==
+          doctest::Approx(tms::local_solid_fraction(p, recs, host.centre, probe)).epsilon(1e-12));
+  }
+  // a probe outside the sample: no particle reaches it
+  CHECK(std::isnan(tms::probe_average_temperature(sim, host.centre + tms::Vec3{10 * host.diameter, 0, 0}, 2 * R)));
+  double ws = 0, ts = 0, so = 0, dmin = HUGE_VAL, dc = HUGE_VAL, Tc = 0;
+  std::size_t no = 0;
+  const tms::Vec3 q = host.centre + tms::Vec3{0.1 * host.diameter, 0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v = p.radius[i] * p.radius[i] * p.radius[i];
+    ws += v, ts += v * p.temperature[i];
+    if (p.flags[i] & tms::flag::outer) so += p.temperature[i], ++no;
+    dmin = std::min(dmin, tms::norm(p.position[i] - q) - p.radius[i]);
+    if (const double d = tms::norm(p.position[i] - q); d < dc) dc = d, Tc = p.temperature[i];
+  }
+  const tms::TemperatureSums t = tms::temperature_sums(sim);
+  REQUIRE(no > 0);
+  CHECK(t.outer == no);
+  CHECK(t.mean == doctest::Approx(ts / ws).epsilon(1e-13));
+  CHECK(t.outer_mean == doctest::Approx(so / static_cast<double>(no)).epsilon(1e-13));
+  CHECK(t.outer_mean != doctest::Approx(t.mean).epsilon(1e-6));  // the field has a gradient: the sums differ
+  CHECK(tms::nearest_surface_distance(sim, q) == dmin);
+  CHECK(tms::nearest_particle_temperature(sim, q) == Tc);
+}
+
+TEST_CASE_TEMPLATE("particle_sums: the sample's size of 20,000 particles, with and without ties, equals the host's", B,
+                   TMS_TEST_BACKENDS) {
+  // Large enough that the selection bisects and compacts (more than 4096 candidates at first); the
+  // lattice puts whole layers at the same height, so the k highest are ties.
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-9;
+  const auto law = tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5);
+  const double R = 1e-6;
+  tms::ParticleSet grid;
+  for (int i = 0; i < 40; ++i)
+    for (int j = 0; j < 40; ++j)
+      for (int k = 0; k < 13; ++k) grid.add({3 * R * i, 3 * R * j, 3 * R * k}, R);
+  for (const tms::ParticleSet& ps : {tms_test::random_cloud(20000, R, 11, 0.1), grid}) {
+    tms::Simulation<B, tms::HertzMindlin> sim(B{}, ps, law, {}, cfg);
+    const tms::SampleDimensions host = tms::sample_dimensions(sim.particles()), dev = tms::sample_dimensions(sim);
+    REQUIRE(ps.size() > 4 * 4096);
+    CHECK(dev.height == host.height);
+    CHECK(dev.diameter == doctest::Approx(host.diameter).epsilon(1e-13));
+    CHECK(dev.diameter > 0.5 * host.height);
+  }
 }
