@@ -5,7 +5,12 @@
 //     contact with the alumina correlations, dt = 1e-3 s, S_m = 1.8e19;
 //   BM_RebuildCheck_VerletList: the largest-displacement reduction that decides a rebuild (every step);
 //   BM_PairPass_TmsContact, BM_GatherPass_Leapfrog: the two passes of the gather schedule;
-//   BM_FusedPass_TmsContact: the one pass of the fused schedule.
+//   BM_FusedPass_TmsContact: the one pass of the fused schedule;
+//   BM_SeriesRow_BackendReductions: what one series row of tms-fire measures (the sample's size, probe
+//     temperatures, mean temperatures, contact sums, the local solid fraction, the kinetic energy),
+//     reduced on the backend (tms/analysis/particle_sums.hpp, contact_sums.hpp);
+//   BM_SeriesRow_HostDownload: the same from the particles downloaded to the host (the earlier way:
+//     Simulation::particle_geometry and the host functions), contact sums still on the backend.
 // The temperature rises linearly with height from T_min - 30 K to T_min + 30 K, so the bed holds
 // contacts of every regime and conduction moves the T_min front (contacts switch during the run).
 // N <= 100000: the shared beds; larger N (the paper's 1.16M): a generated green body.
@@ -21,6 +26,9 @@
 #include <type_traits>
 
 #include "bench_common.hpp"
+#include "tms/analysis/contact_sums.hpp"
+#include "tms/analysis/particle_sums.hpp"
+#include "tms/analysis/profiles.hpp"
 #include "tms/contact/tms_law.hpp"
 #include "tms/sample/packing.hpp"
 #include "tms/core/schedule.hpp"
@@ -31,7 +39,35 @@
 
 namespace tms_bench_sintering {
 
-enum class Phase { step, rebuild_check, pair_pass, gather_pass, fused_pass };
+enum class Phase { step, rebuild_check, pair_pass, gather_pass, fused_pass, series_row_backend, series_row_download };
+
+// The numbers of one series row (fire_app.hpp's observe), reduced on the backend.
+template <class Sim>
+double series_row_backend(const Sim& sim, double R0) {
+  const tms::SampleDimensions d = tms::sample_dimensions(sim);
+  const tms::TemperatureSums t = tms::temperature_sums(sim);
+  const tms::ContactSums c = tms::contact_sums(sim);
+  return d.volume + t.mean + t.outer_mean + tms::probe_average_temperature(sim, d.centre, 2 * R0) +
+         tms::local_solid_fraction(sim, d.centre, 0.25 * d.diameter) + c.neck_ratio_sum + sim.kinetic_energy();
+}
+// The same from the downloaded particles and the host functions.
+template <class Sim>
+double series_row_download(const Sim& sim, double R0) {
+  const tms::ParticleSet p = sim.particle_geometry();
+  const tms::SampleDimensions d = tms::sample_dimensions(p);
+  double ws = 0, ts = 0, so = 0;
+  std::size_t no = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double v = p.radius[i] * p.radius[i] * p.radius[i];
+    ws += v, ts += v * p.temperature[i];
+    if (p.flags[i] & tms::flag::outer) so += p.temperature[i], ++no;
+  }
+  const tms::ContactSums c = tms::contact_sums(sim);
+  const double probe = 0.25 * d.diameter;
+  return d.volume + ts / ws + (no ? so / static_cast<double>(no) : 0.0) + tms::probe_average(p, p.temperature, d.centre, 2 * R0) +
+         tms::local_solid_fraction(p, tms::probe_lens_volume(sim, d.centre, probe), d.centre, probe) + c.neck_ratio_sum +
+         sim.kinetic_energy();
+}
 
 // SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %).
 template <class B, class Schedule, Phase phase, int SkinPercent = 0>
@@ -78,6 +114,8 @@ void tms_step(benchmark::State& state) {
         benchmark::DoNotOptimize(sim.neighbor_list().needs_rebuild(sim.backend(), tms::raw(sim.arrays().position), n));
       else if constexpr (phase == Phase::pair_pass) sim.pair_kernel();
       else if constexpr (phase == Phase::gather_pass) sim.particle_kernel();
+      else if constexpr (phase == Phase::series_row_backend) benchmark::DoNotOptimize(series_row_backend(sim, bed.radius[0]));
+      else if constexpr (phase == Phase::series_row_download) benchmark::DoNotOptimize(series_row_download(sim, bed.radius[0]));
       else sim.fused_kernel();
     };
     tms::bench::time_repeated(state, sim, once);
@@ -119,6 +157,8 @@ inline const bool registered = [] {
   add("BM_PairPass_TmsContact", &tms_step<B, GatherSchedule, Phase::pair_pass>);
   add("BM_GatherPass_Leapfrog", &tms_step<B, GatherSchedule, Phase::gather_pass>);
   add("BM_FusedPass_TmsContact", &tms_step<B, FusedSchedule, Phase::fused_pass>);
+  add("BM_SeriesRow_BackendReductions", &tms_step<B, FusedSchedule, Phase::series_row_backend>);
+  add("BM_SeriesRow_HostDownload", &tms_step<B, FusedSchedule, Phase::series_row_download>);
 #if defined(__CUDACC__)
   // Other launch shapes of the fused pass (threads per block x blocks per SM the registers are capped
   // for, lanes per particle) and a thinner Verlet skin, at the paper's size, beside tms::Cuda's own
