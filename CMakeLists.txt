@@ -141,6 +141,14 @@ if(TMS_ENABLE_CUDA)
   target_compile_options(tms_cuda INTERFACE
     $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --expt-relaxed-constexpr>)
   target_link_libraries(tms_cuda INTERFACE tms CUDA::toolkit)
+  # Threads per particle in tms::Cuda's default fused pass (backends/cuda/tms/backend/cuda.hpp).
+  set(TMS_CUDA_FUSED_LANES 1 CACHE STRING "Threads per particle in tms::Cuda's fused pass: 1, 2, 4, 8, 16 or 32")
+  if(NOT TMS_CUDA_FUSED_LANES MATCHES "^(1|2|4|8|16|32)$")
+    message(FATAL_ERROR "TMS_CUDA_FUSED_LANES=${TMS_CUDA_FUSED_LANES}: allowed: 1, 2, 4, 8, 16 or 32")
+  endif()
+  if(NOT TMS_CUDA_FUSED_LANES EQUAL 1)
+    target_compile_definitions(tms_cuda INTERFACE TMS_CUDA_FUSED_LANES=${TMS_CUDA_FUSED_LANES})
+  endif()
   list(APPEND _tms_exported tms_cuda)
 endif()
 

@@ -176,6 +176,12 @@ TEST_CASE_TEMPLATE("Schedule: the fused pass with 4 lanes per particle agrees wi
   for (std::size_t i = 0; i < a.size(); ++i) q = std::max(q, std::abs(a[i] - b[i])), scale = std::max(scale, std::abs(b[i]));
   CHECK(scale > 0);
   CHECK(q <= (tolerance > 0 ? 1e-9 * scale : 0.0));
+  // The same pass with one lane per particle: the same sums in the same order, so the same bits (what
+  // lets a run resume with another TMS_CUDA_FUSED_LANES).
+  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, tms::BasicFusedSchedule<tms::LaunchShape<64, 0, 1>>> one(
+      B{}, ps, law, heat, cfg);
+  one.run(300);
+  CHECK(difference(lanes.particles(), one.particles()) == 0.0);
   // A thinner skin lists fewer non-touching pairs, so other pairs share a lane group: same trajectory.
   cfg.skin = 0.05 * 1e-7;
   tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Lanes4> thin(B{}, ps, law, heat, cfg);

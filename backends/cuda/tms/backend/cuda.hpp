@@ -29,6 +29,13 @@
 #include "tms/config.hpp"
 #include "tms/core/schedule.hpp"
 
+// Threads per particle in tms::Cuda's default (fused) schedule: 1, 2, 4, ... 32. A build-wide setting
+// (CMake: -DTMS_CUDA_FUSED_LANES=N, on every target that links tms::cuda): every translation unit of a
+// program must see the same value.
+#ifndef TMS_CUDA_FUSED_LANES
+#define TMS_CUDA_FUSED_LANES 1
+#endif
+
 namespace tms {
 
 struct Cuda {
@@ -40,10 +47,10 @@ struct Cuda {
   template <class T>
   using vector = thrust::device_vector<T>;
   // Evaluate each pair twice rather than store and re-read it, with the pass's registers capped at 128
-  // (256 threads x 2 blocks per SM: 16 resident warps instead of 8). Measured against the other shapes
-  // by the BM_*_<shape> benchmarks; benchmarks/RESULTS.md has the numbers (and why several lanes per
-  // particle are not the default yet).
-  using schedule = BasicFusedSchedule<LaunchShape<256, 2>>;
+  // (256 threads x 2 blocks per SM: 16 resident warps instead of 8), and TMS_CUDA_FUSED_LANES threads
+  // per particle (default 1; results are the same bits for every lane count). Measured against the
+  // other shapes by the BM_*_<shape> benchmarks; benchmarks/RESULTS.md has the numbers.
+  using schedule = BasicFusedSchedule<LaunchShape<256, 2, TMS_CUDA_FUSED_LANES>>;
 };
 
 template <class T>
