@@ -169,12 +169,12 @@ inline const bool registered = [] {
     benchmark::RegisterBenchmark(name, fn)->Args({1160000, 0})->UseManualTime()->Unit(benchmark::kMillisecond);
   };
   using F256x0 = BasicFusedSchedule<LaunchShape<256, 0>>;  // no register cap, one lane (before the tuning)
-  using F256x2L2 = BasicFusedSchedule<LaunchShape<256, 2, 2>>;
+  using F256x2L1 = BasicFusedSchedule<LaunchShape<256, 2, 1>>;  // one lane (the default before 2026-12-13)
   using F256x2L4 = BasicFusedSchedule<LaunchShape<256, 2, 4>>;
   add_big("BM_FusedPass_TmsContact_256x0", &tms_step<B, F256x0, Phase::fused_pass>);
-  add_big("BM_FusedPass_TmsContact_256x2L2", &tms_step<B, F256x2L2, Phase::fused_pass>);
+  add_big("BM_FusedPass_TmsContact_256x2L1", &tms_step<B, F256x2L1, Phase::fused_pass>);
   add_big("BM_FusedPass_TmsContact_256x2L4", &tms_step<B, F256x2L4, Phase::fused_pass>);
-  add_big("BM_TmsStep_TmsContactFused_256x2L2", &tms_step<B, F256x2L2, Phase::step>);
+  add_big("BM_TmsStep_TmsContactFused_256x2L1", &tms_step<B, F256x2L1, Phase::step>);
   add_big("BM_TmsStep_TmsContactFused_256x0", &tms_step<B, F256x0, Phase::step>);
   add_big("BM_TmsStep_TmsContactFused_skin10", &tms_step<B, FusedSchedule, Phase::step, 10>);
   add_big("BM_FusedPass_TmsContact_skin10", &tms_step<B, FusedSchedule, Phase::fused_pass, 10>);

@@ -33,7 +33,7 @@
 // (CMake: -DTMS_CUDA_FUSED_LANES=N, on every target that links tms::cuda): every translation unit of a
 // program must see the same value.
 #ifndef TMS_CUDA_FUSED_LANES
-#define TMS_CUDA_FUSED_LANES 1
+#define TMS_CUDA_FUSED_LANES 2
 #endif
 
 namespace tms {
@@ -48,7 +48,7 @@ struct Cuda {
   using vector = thrust::device_vector<T>;
   // Evaluate each pair twice rather than store and re-read it, with the pass's registers capped at 128
   // (256 threads x 2 blocks per SM: 16 resident warps instead of 8), and TMS_CUDA_FUSED_LANES threads
-  // per particle (default 1; results are the same bits for every lane count). Measured against the
+  // per particle (default 2; results are the same bits for every lane count). Measured against the
   // other shapes by the BM_*_<shape> benchmarks; benchmarks/RESULTS.md has the numbers.
   using schedule = BasicFusedSchedule<LaunchShape<256, 2, TMS_CUDA_FUSED_LANES>>;
 };
