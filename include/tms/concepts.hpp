@@ -100,6 +100,22 @@ void parallel_for(const B& backend, std::size_t n, F f, LaunchShape<T, M, L>) {
   parallel_for(backend, n, f);
 }
 
+// The split of a loop among host threads, kept between calls of parallel_for_balanced (one per loop).
+struct LoopBalance {
+  std::vector<std::size_t> bounds;  // part t is [bounds[t], bounds[t + 1])
+  std::vector<double> seconds;      // each part's time in the last call [s]
+};
+
+// parallel_for for a loop whose cost per index varies along the range (a temperature gradient puts the
+// sintering contacts at one end of a bed sorted by height). Backends that give each thread one
+// contiguous part (OpenMP) move the parts' bounds from call to call toward equal measured time per part;
+// the others run parallel_for. Which thread runs an index never changes a result (the indices are
+// independent), so this changes the schedule only.
+template <class B, class F, unsigned T, unsigned M, unsigned L>
+void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, LaunchShape<T, M, L> shape) {
+  parallel_for(backend, n, f, shape);
+}
+
 // The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size), and
 // lanes.broadcast(x, r), lane r's x in every lane of the item (every lane of the item must call it).
 // One lane: the host backends' case.

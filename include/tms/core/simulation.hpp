@@ -581,7 +581,7 @@ class Simulation {
     unsigned char* act = raw(active_);
     PairActionExplicit* out = raw(pair_action_);
     PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
-    parallel_for(backend_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+    parallel_for_balanced(backend_, pair_balance_, l.pair_count, TMS_LAMBDA(std::size_t k) {
       (void)out_dashpot;  // nvcc: capture before use inside if constexpr
       PairAction a;
       state_type s = st[k];
@@ -634,7 +634,7 @@ class Simulation {
     // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
     if constexpr (implicit) velocity_next_.resize(p.size);
     Vec3* v_next = implicit ? raw(velocity_next_) : nullptr;
-    parallel_for(backend_, p.size, TMS_LAMBDA(std::size_t ii) {
+    parallel_for_balanced(backend_, particle_balance_, p.size, TMS_LAMBDA(std::size_t ii) {
       (void)v_next;  // nvcc: capture before use inside if constexpr
       const int i = static_cast<int>(ii);
       const double R = p.radius[i];
@@ -801,6 +801,7 @@ class Simulation {
   vec<PairActionExplicit> pair_action_;  // GatherSchedule: each touching pair's action of this step
   vec<PairDashpot> pair_dashpot_;         // ... and its implicit dashpot, for damped pairs
   vec<double> pair_conductance_;  // max_stable_heat_step's G_ij
+  LoopBalance pair_balance_, particle_balance_;  // GatherSchedule: the host threads' split of each pass
   vec<Vec3> velocity_next_;
   // FusedSchedule's second buffers (the new particle and contact state of a step)
   vec<Vec3> position_next_, spin_next_;

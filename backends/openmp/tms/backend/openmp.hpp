@@ -58,6 +58,67 @@ void parallel_for(const OpenMP& b, std::size_t n, F f) {
   for (std::ptrdiff_t i = 0; i < m; ++i) f(static_cast<std::size_t>(i));
 }
 
+namespace detail {
+// New bounds for `bal` over [0, n): the measured cost of each part spread evenly over its indices, the
+// bounds put at equal shares of the total, and each bound moved half way there (a disturbed call moves
+// the split by at most half; every part keeps at least 1/8 of an even share).
+inline void rebalance(LoopBalance& bal, std::size_t n) {
+  const std::size_t parts = bal.seconds.size();
+  double total = 0;
+  for (double s : bal.seconds) total += s;
+  if (!(total > 0)) return;
+  std::vector<std::size_t> next(bal.bounds);
+  std::size_t t = 0;
+  double before = 0;  // cost of the parts before t
+  for (std::size_t j = 1; j < parts; ++j) {
+    const double share = total * static_cast<double>(j) / static_cast<double>(parts);
+    while (t + 1 < parts && before + bal.seconds[t] < share) before += bal.seconds[t++];
+    const double lo = static_cast<double>(bal.bounds[t]), width = static_cast<double>(bal.bounds[t + 1]) - lo;
+    const double x = bal.seconds[t] > 0 ? lo + width * (share - before) / bal.seconds[t] : lo;
+    next[j] = static_cast<std::size_t>(0.5 * (static_cast<double>(bal.bounds[j]) + x));
+  }
+  const std::size_t min_width = n / (8 * parts);
+  for (std::size_t j = 1; j < parts; ++j) next[j] = std::max(next[j], next[j - 1] + min_width);
+  for (std::size_t j = parts - 1; j >= 1; --j) next[j] = std::min(next[j], next[j + 1] - std::min(min_width, next[j + 1]));
+  bal.bounds.swap(next);
+}
+}  // namespace detail
+
+// parallel_for with each thread's contiguous part moved toward equal measured time (tms/concepts.hpp).
+template <class F, unsigned T, unsigned M, unsigned L>
+void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f, LaunchShape<T, M, L>) {
+  const int threads = b.thread_count();
+  if (threads <= 1 || static_cast<std::ptrdiff_t>(n) <= detail::parallel_threshold) {
+    for (std::size_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+  const std::size_t parts = static_cast<std::size_t>(threads);
+  if (bal.bounds.size() != parts + 1) {  // first call, or another thread count: even parts
+    bal.bounds.assign(parts + 1, 0);
+    for (std::size_t t = 0; t <= parts; ++t) bal.bounds[t] = n * t / parts;
+    bal.seconds.assign(parts, 0.0);
+  } else if (bal.bounds.back() != n) {  // the range changed (a rebuild): the same fractions of it
+    const std::size_t old = bal.bounds.back();
+    for (std::size_t t = 0; t <= parts; ++t)
+      bal.bounds[t] = static_cast<std::size_t>(static_cast<double>(bal.bounds[t]) / static_cast<double>(old) * static_cast<double>(n));
+    bal.bounds.back() = n;
+  }
+#if defined(_OPENMP)
+#pragma omp parallel num_threads(threads)
+  {
+    const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+    for (std::size_t t = static_cast<std::size_t>(omp_get_thread_num()); t < parts; t += team) {
+      const double start = omp_get_wtime();
+      for (std::size_t i = bal.bounds[t], e = bal.bounds[t + 1]; i < e; ++i) f(i);
+      bal.seconds[t] = omp_get_wtime() - start;
+    }
+  }
+  detail::rebalance(bal, n);
+#else
+  for (std::size_t i = 0; i < n; ++i) f(i);
+#endif
+}
+
 // Sum of f(i): chunk sums in parallel, then the chunk sums in order: deterministic for any thread count.
 template <class F>
 double reduce_sum(const OpenMP& b, std::size_t n, F f) {
