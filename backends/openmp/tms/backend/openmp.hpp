@@ -84,12 +84,22 @@ inline void rebalance(LoopBalance& bal, std::size_t n) {
 }
 }  // namespace detail
 
+// f(i) for i in [begin, end), with f inlined into the loop (GCC otherwise calls a large kernel body once
+// per index, reloading its captures every time).
+template <class F>
+#if defined(__GNUC__)
+__attribute__((flatten))
+#endif
+void run_range(const F& f, std::size_t begin, std::size_t end) {
+  for (std::size_t i = begin; i < end; ++i) f(i);
+}
+
 // parallel_for with each thread's contiguous part moved toward equal measured time (tms/concepts.hpp).
 template <class F, unsigned T, unsigned M, unsigned L>
 void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f, LaunchShape<T, M, L>) {
   const int threads = b.thread_count();
   if (threads <= 1 || static_cast<std::ptrdiff_t>(n) <= detail::parallel_threshold) {
-    for (std::size_t i = 0; i < n; ++i) f(i);
+    run_range(f, 0, n);
     return;
   }
   const std::size_t parts = static_cast<std::size_t>(threads);
@@ -109,7 +119,7 @@ void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f
     const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
     for (std::size_t t = static_cast<std::size_t>(omp_get_thread_num()); t < parts; t += team) {
       const double start = omp_get_wtime();
-      for (std::size_t i = bal.bounds[t], e = bal.bounds[t + 1]; i < e; ++i) f(i);
+      run_range(f, bal.bounds[t], bal.bounds[t + 1]);
       bal.seconds[t] = omp_get_wtime() - start;
     }
   }
