@@ -116,6 +116,15 @@ void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, L
   parallel_for(backend, n, f, shape);
 }
 
+// How many listed pairs the gather schedule's pair pass takes at a time: 1 (GPU backends: a thread per
+// pair), more on host backends (OpenMP specialises it), which compute a block's overlaps first.
+template <class B>
+struct pair_block {
+  static constexpr std::size_t value = 1;
+};
+template <class B>
+inline constexpr std::size_t pair_block_v = pair_block<B>::value;
+
 // The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size), and
 // lanes.broadcast(x, r), lane r's x in every lane of the item (every lane of the item must call it).
 // One lane: the host backends' case.

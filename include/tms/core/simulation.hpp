@@ -473,6 +473,12 @@ class Simulation {
                                               state_type& s, PairAction& a) {
     ContactGeometry g;
     pair_overlap(p, i, j, g);
+    return evaluate_overlapping(law, h, p, i, j, dt, active, s, a, g);
+  }
+  // The same with g's overlap part (pair_overlap) already filled in.
+  static TMS_HD TMS_INLINE bool evaluate_overlapping(const typename Law::Params& law, const typename Heat::Params& h,
+                                                     const ParticleView& p, int i, int j, double dt, bool active,
+                                                     state_type& s, PairAction& a, ContactGeometry& g) {
     if (!(g.overlap > 0)) return false;
     complete_geometry(p, i, j, dt, g);
     if (!active) s = Law::initial_state(law, g, false);
@@ -581,24 +587,65 @@ class Simulation {
     unsigned char* act = raw(active_);
     PairActionExplicit* out = raw(pair_action_);
     PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
-    parallel_for_balanced(backend_, pair_balance_, l.pair_count, TMS_LAMBDA(std::size_t k) {
-      (void)out_dashpot;  // nvcc: capture before use inside if constexpr
-      PairAction a;
-      state_type s = st[k];
-      const bool touching = evaluate_pair(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a);
-      unsigned char flag = 0;
-      if (touching) {
-        st[k] = s;
-        out[k] = a;  // the common part
-        flag = touching_flag;
-        if constexpr (implicit)
-          if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic pairs add no dashpot
-            out_dashpot[k] = {a.normal_damping, a.tangential_damping, a.normal};
-            flag = damped_flag;
-          }
-      }
-      act[k] = flag;
-    }, typename Schedule::launch{});
+    constexpr std::size_t block = pair_block_v<B>;
+    if constexpr (block > 1) {
+      // Host backends: a block of pairs at a time, first every pair's distance, normal and overlap (short
+      // independent chains of square root and division that overlap in the core, and all that an open
+      // pair costs), then the touching pairs of the block. The same operations per pair as below.
+      const std::size_t np = l.pair_count;
+      parallel_for_balanced(backend_, pair_balance_, (np + block - 1) / block, TMS_LAMBDA(std::size_t b) {
+        const std::size_t k0 = b * block, m = np - k0 < block ? np - k0 : block;
+        BlockOverlap near[block];
+        for (std::size_t q = 0; q < m; ++q) {
+          ContactGeometry g;
+          pair_overlap(p, l.first[k0 + q], l.second[k0 + q], g);
+          near[q] = {g.normal, g.distance, g.radius_i, g.radius_j, g.overlap};
+        }
+        for (std::size_t q = 0; q < m; ++q) {
+          const std::size_t k = k0 + q;
+          ContactGeometry g;
+          g.normal = near[q].normal;
+          g.distance = near[q].distance;
+          g.radius_i = near[q].radius_i;
+          g.radius_j = near[q].radius_j;
+          g.overlap = near[q].overlap;
+          PairAction a;
+          state_type s = st[k];
+          const bool touching = evaluate_overlapping(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a, g);
+          store_pair(k, touching, s, a, st, act, out, out_dashpot);
+        }
+      }, typename Schedule::launch{});
+    } else {
+      parallel_for_balanced(backend_, pair_balance_, l.pair_count, TMS_LAMBDA(std::size_t k) {
+        PairAction a;
+        state_type s = st[k];
+        const bool touching = evaluate_pair(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a);
+        store_pair(k, touching, s, a, st, act, out, out_dashpot);
+      }, typename Schedule::launch{});
+    }
+  }
+  // pair_kernel's blocks: pair_overlap's results.
+  struct BlockOverlap {
+    Vec3 normal;
+    double distance, radius_i, radius_j, overlap;
+  };
+  // Stores pair k's new state and action (GatherSchedule) and its flag: 0 open, touching, damped.
+  static TMS_HD TMS_INLINE void store_pair(std::size_t k, bool touching, const state_type& s, const PairAction& a,
+                                           state_type* st, unsigned char* act, PairActionExplicit* out,
+                                           PairDashpot* out_dashpot) {
+    (void)out_dashpot;
+    unsigned char flag = 0;
+    if (touching) {
+      st[k] = s;
+      out[k] = a;  // the common part
+      flag = touching_flag;
+      if constexpr (implicit)
+        if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic pairs add no dashpot
+          out_dashpot[k] = {a.normal_damping, a.tangential_damping, a.normal};
+          flag = damped_flag;
+        }
+    }
+    act[k] = flag;
   }
 
   // A touching pair's stored action (GatherSchedule): its common record, and its dashpot where it has one.

@@ -35,6 +35,12 @@ struct OpenMP {
   }
 };
 
+// The pair pass takes 32 pairs at a time (tms/concepts.hpp).
+template <>
+struct pair_block<OpenMP> {
+  static constexpr std::size_t value = 32;
+};
+
 // raw() for std::vector is in tms/concepts.hpp: the library's templates find it by ordinary lookup,
 // whichever header comes first (argument-dependent lookup would search only namespace std).
 
