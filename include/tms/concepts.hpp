@@ -111,8 +111,12 @@ struct LoopBalance {
 // contiguous part (OpenMP) move the parts' bounds from call to call toward equal measured time per part;
 // the others run parallel_for. Which thread runs an index never changes a result (the indices are
 // independent), so this changes the schedule only.
+// items_per_index: how many elementary items one index stands for (a block of pairs), so that a backend
+// can tell a loop worth its threads from a short one.
 template <class B, class F, unsigned T, unsigned M, unsigned L>
-void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, LaunchShape<T, M, L> shape) {
+void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, LaunchShape<T, M, L> shape,
+                           std::size_t items_per_index = 1) {
+  (void)items_per_index;
   parallel_for(backend, n, f, shape);
 }
 

@@ -614,7 +614,7 @@ class Simulation {
           const bool touching = evaluate_overlapping(law, h, p, l.first[k], l.second[k], dt, act[k] != 0, s, a, g);
           store_pair(k, touching, s, a, st, act, out, out_dashpot);
         }
-      }, typename Schedule::launch{});
+      }, typename Schedule::launch{}, block);
     } else {
       parallel_for_balanced(backend_, pair_balance_, l.pair_count, TMS_LAMBDA(std::size_t k) {
         PairAction a;

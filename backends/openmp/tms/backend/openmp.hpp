@@ -102,9 +102,10 @@ void run_range(const F& f, std::size_t begin, std::size_t end) {
 
 // parallel_for with each thread's contiguous part moved toward equal measured time (tms/concepts.hpp).
 template <class F, unsigned T, unsigned M, unsigned L>
-void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f, LaunchShape<T, M, L>) {
+void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f, LaunchShape<T, M, L>,
+                           std::size_t items_per_index = 1) {
   const int threads = b.thread_count();
-  if (threads <= 1 || static_cast<std::ptrdiff_t>(n) <= detail::parallel_threshold) {
+  if (threads <= 1 || static_cast<std::ptrdiff_t>(n * items_per_index) <= detail::parallel_threshold) {
     run_range(f, 0, n);
     return;
   }
