@@ -19,16 +19,30 @@
 #include "cases/test_core_mechanics.hpp"  // random_cloud
 #include "cases/test_core_schedule.hpp"  // green_body_across_t_min
 
+namespace tms_test_sums {
+// A TMS firing across T_min, after 300 steps: contacts of both regimes.
+template <class B>
+struct FiredBody {
+  using Law = tms::TmsContact<>;
+  Law::Params law = Law::make();
+  tms::Simulation<B, Law> sim;
+  FiredBody()
+      : sim(B{}, tms_test_schedule::green_body_across_t_min<B>(law.selector.minimum_temperature), law, {}, config()) {
+    sim.run(300);
+  }
+  static tms::SimulationConfig config() {
+    tms::SimulationConfig cfg;
+    cfg.time_step = 1e-3;
+    cfg.mass_scale = 1.8e19;
+    return cfg;
+  }
+};
+}  // namespace tms_test_sums
+
 TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables of the contact list", B,
                    TMS_TEST_BACKENDS) {
-  using Law = tms::TmsContact<>;
-  const Law::Params law = Law::make();
-  const tms::ParticleSet green = tms_test_schedule::green_body_across_t_min<B>(law.selector.minimum_temperature);
-  tms::SimulationConfig cfg;
-  cfg.time_step = 1e-3;
-  cfg.mass_scale = 1.8e19;
-  tms::Simulation<B, Law> sim(B{}, green, law, {}, cfg);
-  sim.run(300);
+  tms_test_sums::FiredBody<B> body;
+  const auto& sim = body.sim;
   const tms::ParticleSet p = sim.particles();
   const auto recs = sim.contacts();
   const tms::ContactSums cs = tms::contact_sums(sim);
@@ -54,14 +68,8 @@ TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables 
 }
 
 TEST_CASE_TEMPLATE("particle_sums: backend reductions equal the host observables of the particles", B, TMS_TEST_BACKENDS) {
-  using Law = tms::TmsContact<>;
-  const Law::Params law = Law::make();
-  const tms::ParticleSet green = tms_test_schedule::green_body_across_t_min<B>(law.selector.minimum_temperature);
-  tms::SimulationConfig cfg;
-  cfg.time_step = 1e-3;
-  cfg.mass_scale = 1.8e19;
-  tms::Simulation<B, Law> sim(B{}, green, law, {}, cfg);
-  sim.run(300);
+  tms_test_sums::FiredBody<B> body;
+  const auto& sim = body.sim;
   const tms::ParticleSet p = sim.particles();
   const auto recs = sim.contacts();
   const tms::SampleDimensions host = tms::sample_dimensions(p), dev = tms::sample_dimensions(sim);
