@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -193,15 +194,17 @@ double nearest_surface_distance(const Sim& sim, const Vec3& point) {
   return reduce_min(sim.backend(), p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c) - p.radius[i]; });
 }
 
-// The temperature of the particle whose centre is nearest to a point (of equally near ones, the
-// hottest) [K].
+// The temperature of the particle whose centre is nearest to a point (of equally near ones, within a
+// few rounding errors, the hottest) [K]. The distances are computed in two kernels, which a GPU compiler
+// may contract differently, hence the few ulps of slack in the second.
 template <ObservedSimulation Sim>
 double nearest_particle_temperature(const Sim& sim, const Vec3& point) {
   const auto& b = sim.backend();
   const ParticleView p = detail::observed_view(sim);
   const Vec3 c = point;
   const double dmin = reduce_min(b, p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c); });
-  return reduce_max(b, p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c) == dmin ? p.temperature[i] : -HUGE_VAL; });
+  const double near = dmin + 8.0 * std::numeric_limits<double>::epsilon() * dmin;
+  return reduce_max(b, p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c) <= near ? p.temperature[i] : -HUGE_VAL; });
 }
 
 }  // namespace tms
