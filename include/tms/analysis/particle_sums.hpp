@@ -45,12 +45,12 @@ ParticleView observed_view(const Sim& sim) {
   return const_cast<ParticleArrays<typename Sim::backend_type>&>(sim.arrays()).view();
 }
 
-// The mean of the k largest entries of v (a backend vector; entries of -HUGE_VAL (-inf) do not count, and at least
-// k entries must be finite), summed as the host's mean_of_largest sums them. A bisection on the value
-// with counting reductions finds a threshold that at least k and at most a few thousand entries reach;
-// those come to the host, which selects, sorts and sums the k largest. The result is the host
-// function's over the same values, bit for bit, because the k largest of the candidates are the k
-// largest of all.
+// The mean of the k largest entries of v (a backend vector; entries of -HUGE_VAL, i.e. -inf, do not
+// count, and at least k entries must be finite), summed as the host's mean_of_largest sums them. A
+// bisection on the value with counting reductions finds a threshold that at least k and at most
+// max(4k, 4096) entries reach (unless ties stop it); those come to the host, which selects, sorts and
+// sums the k largest. The result is the host function's over the same values, bit for bit, because the
+// k largest of the candidates are the k largest of all.
 template <class B>
 double mean_of_largest(const B& b, const typename B::template vector<double>& v, std::size_t k) {
   const std::size_t n = v.size();
