@@ -123,23 +123,6 @@ SampleDimensions sample_dimensions(const Sim& sim, double slab_fraction = 0.1) {
   return d;
 }
 
-// The volume-weighted temperature in the probe sphere (centre, radius): what probe_average(particles,
-// particles.temperature, centre, radius) gives (profiles.hpp); NaN when no particle reaches into it.
-template <ObservedSimulation Sim>
-double probe_average_temperature(const Sim& sim, const Vec3& centre, double radius) {
-  const auto& b = sim.backend();
-  const ParticleView p = detail::observed_view(sim);
-  const Vec3 c = centre;
-  const double rp = radius;
-  const double w = reduce_sum(b, p.size, TMS_LAMBDA(std::size_t i) {
-    return sphere_intersection_volume(p.radius[i], rp, norm(p.position[i] - c));
-  });
-  const double s = reduce_sum(b, p.size, TMS_LAMBDA(std::size_t i) {
-    return sphere_intersection_volume(p.radius[i], rp, norm(p.position[i] - c)) * p.temperature[i];
-  });
-  return w > 0 ? s / w : std::nan("");
-}
-
 // The volume of the particles' parts inside the probe sphere (centre, radius), lenses counted twice [m^3].
 template <ObservedSimulation Sim>
 double probe_sphere_volume(const Sim& sim, const Vec3& centre, double radius) {
@@ -149,6 +132,21 @@ double probe_sphere_volume(const Sim& sim, const Vec3& centre, double radius) {
   return reduce_sum(sim.backend(), p.size, TMS_LAMBDA(std::size_t i) {
     return sphere_intersection_volume(p.radius[i], rp, norm(p.position[i] - c));
   });
+}
+
+// The volume-weighted temperature in the probe sphere (centre, radius): what probe_average(particles,
+// particles.temperature, centre, radius) gives (profiles.hpp); NaN when no particle reaches into it.
+template <ObservedSimulation Sim>
+double probe_average_temperature(const Sim& sim, const Vec3& centre, double radius) {
+  const auto& b = sim.backend();
+  const ParticleView p = detail::observed_view(sim);
+  const Vec3 c = centre;
+  const double rp = radius;
+  const double w = probe_sphere_volume(sim, centre, radius);
+  const double s = reduce_sum(b, p.size, TMS_LAMBDA(std::size_t i) {
+    return sphere_intersection_volume(p.radius[i], rp, norm(p.position[i] - c)) * p.temperature[i];
+  });
+  return w > 0 ? s / w : std::nan("");
 }
 
 // The solid fraction in the probe sphere (centre, radius): what local_solid_fraction(particles,
