@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <cstring>
 #include <numbers>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <tms/backend/openmp.hpp>
@@ -288,6 +290,28 @@ TEST_CASE("Concepts: broken policies are rejected, the shipped ones accepted") {
   static_assert(!tms::Backend<int>);
   static_assert(tms::Integrator<tms::Leapfrog> && tms::Integrator<tms::Frozen>);
   static_assert(tms::HeatModel<tms::NoHeat>);
+}
+
+TEST_CASE_TEMPLATE("ParticleArrays: a const one gives a read-only view of the same fields", B, TMS_TEST_BACKENDS) {
+  using Arrays = tms::ParticleArrays<B>;
+  static_assert(std::is_same_v<decltype(std::declval<Arrays&>().view()), tms::ParticleView>);
+  static_assert(std::is_same_v<decltype(std::declval<const Arrays&>().view()), tms::ConstParticleView>);
+  static_assert(std::is_same_v<decltype(tms::ConstParticleView::position), const tms::Vec3*>);
+  static_assert(std::is_same_v<decltype(tms::ConstParticleView::flags), const unsigned*>);
+  static_assert(std::is_convertible_v<tms::ParticleView, tms::ConstParticleView>);
+  static_assert(!std::is_convertible_v<tms::ConstParticleView, tms::ParticleView>);
+  B backend{};
+  Arrays a;
+  a.assign(backend, tms_test::head_on_pair(1e-4, 0.1, 1e-6), 2500, 1);
+  const tms::ParticleView w = a.view();
+  const tms::ConstParticleView r = std::as_const(a).view(), c = w;
+  // The same pointers in the same order (a conversion that mixed two fields up fails here).
+  static_assert(sizeof(tms::ConstParticleView) == sizeof(tms::ParticleView));
+  CHECK(std::memcmp(&r, &w, sizeof w) == 0);
+  CHECK(std::memcmp(&c, &w, sizeof w) == 0);
+  CHECK(r.size == 2);
+  CHECK(w.position == tms::raw(a.position));
+  CHECK(w.flags == tms::raw(a.flags));
 }
 
 TEST_CASE_TEMPLATE("Simulation: a run resumed from a checkpoint continues bit-identically", B, TMS_TEST_BACKENDS) {

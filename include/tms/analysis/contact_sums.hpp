@@ -21,7 +21,7 @@
 namespace tms {
 
 namespace detail {
-TMS_HD TMS_INLINE double listed_overlap(const ParticleView& q, int i, int j) {
+TMS_HD TMS_INLINE double listed_overlap(const ConstParticleView& q, int i, int j) {
   return q.radius[i] + q.radius[j] - norm(q.position[j] - q.position[i]);
 }
 }  // namespace detail
@@ -52,7 +52,7 @@ template <class Sim>
 ContactSums contact_sums(const Sim& sim) {
   using State = typename Sim::state_type;
   const auto& b = sim.backend();
-  const ParticleView p = const_cast<ParticleArrays<typename Sim::backend_type>&>(sim.arrays()).view();
+  const ConstParticleView p = sim.arrays().view();
   const PairListView l = sim.neighbor_list().view();
   const State* st = raw(sim.contact_states());
   const unsigned char* act = raw(sim.contact_active());
@@ -92,7 +92,7 @@ ContactSums contact_sums(const Sim& sim) {
 // local_solid_fraction counts them.
 template <class Sim>
 double probe_lens_volume(const Sim& sim, const Vec3& centre, double radius) {
-  const ParticleView p = const_cast<ParticleArrays<typename Sim::backend_type>&>(sim.arrays()).view();
+  const ConstParticleView p = sim.arrays().view();
   const PairListView l = sim.neighbor_list().view();
   const Vec3 c = centre;
   const double rp = radius;

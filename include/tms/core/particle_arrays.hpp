@@ -2,37 +2,58 @@
 // precision (a sintering step moves a particle ~1e-12 m in a 1e-5 m sample: float cannot resolve it).
 //
 // ParticleArrays<B> owns the arrays; ParticleView is a bundle of raw pointers that kernels capture by
-// value. A view is invalidated by any resize of the arrays it was taken from (as Cabana's slices are).
+// value, and ConstParticleView its read-only twin (what a const ParticleArrays gives, for observers). A
+// view is invalidated by any resize of the arrays it was taken from (as Cabana's slices are).
 #pragma once
 
 #include <cstddef>
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include "tms/concepts.hpp"
+#include "tms/config.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
 
 namespace tms {
 
-// Non-owning view of the particle fields, for kernels.
-struct ParticleView {
-  Vec3* position;          // x [m]
-  Vec3* velocity;          // v [m/s]
-  Vec3* angular_velocity;  // w [rad/s]
-  Vec3* force;             // total force of the last step [N]
-  Vec3* torque;            // total torque of the last step [N m]
-  double* radius;          // R [m]
-  double* mass;            // mechanical mass S_m * rho * V [kg] (MODEL.md 1)
-  double* thermal_mass;    // real mass rho * V [kg] (MODEL.md 1)
-  double* temperature;     // T [K]
-  double* heat_flow;       // total heat flow into the particle of the last step [W]
-  double* conductivity;    // kappa(T) [W/(m K)], refreshed after each temperature update
-  int* material;           // material index
-  unsigned* flags;         // tms::flag bits
+// Non-owning view of the particle fields, for kernels: BasicParticleView<false> writes them,
+// BasicParticleView<true> only reads them. Functions that only read particles take a ConstParticleView,
+// to which a ParticleView converts.
+template <bool Const>
+struct BasicParticleView {
+  template <class T>
+  using field = std::conditional_t<Const, const T, T>;
+
+  field<Vec3>* position;          // x [m]
+  field<Vec3>* velocity;          // v [m/s]
+  field<Vec3>* angular_velocity;  // w [rad/s]
+  field<Vec3>* force;             // total force of the last step [N]
+  field<Vec3>* torque;            // total torque of the last step [N m]
+  field<double>* radius;          // R [m]
+  field<double>* mass;            // mechanical mass S_m * rho * V [kg] (MODEL.md 1)
+  field<double>* thermal_mass;    // real mass rho * V [kg] (MODEL.md 1)
+  field<double>* temperature;     // T [K]
+  field<double>* heat_flow;       // total heat flow into the particle of the last step [W]
+  field<double>* conductivity;    // kappa(T) [W/(m K)], refreshed after each temperature update
+  field<int>* material;           // material index
+  field<unsigned>* flags;         // tms::flag bits
   std::size_t size;
+
+  // The same fields, read-only (kernels pass their ParticleView to a function that takes a
+  // ConstParticleView). A template so that ConstParticleView declares no conversion to itself, which
+  // nvcc and clang warn about.
+  template <bool ToConst>
+    requires(ToConst && !Const)
+  TMS_HD TMS_INLINE operator BasicParticleView<ToConst>() const {
+    return {position,    velocity,  angular_velocity, force,    torque, radius, mass, thermal_mass,
+            temperature, heat_flow, conductivity,     material, flags,  size};
+  }
 };
+using ParticleView = BasicParticleView<false>;
+using ConstParticleView = BasicParticleView<true>;
 
 template <Backend B>
 struct ParticleArrays {
@@ -50,11 +71,8 @@ struct ParticleArrays {
                            heat_flow, conductivity, material, flags);
   }
 
-  ParticleView view() {
-    return {raw(position),  raw(velocity),     raw(angular_velocity), raw(force),     raw(torque),
-            raw(radius),    raw(mass),         raw(thermal_mass),     raw(temperature), raw(heat_flow),
-            raw(conductivity), raw(material),  raw(flags),            size()};
-  }
+  ParticleView view() { return make_view<ParticleView>(*this); }
+  ConstParticleView view() const { return make_view<ConstParticleView>(*this); }
 
   // Uploads a host ParticleSet. Masses from the true density and the mechanical mass scale S_m.
   void assign(const B& backend, ParticleSet p, double density, double mass_scale) {
@@ -101,6 +119,16 @@ struct ParticleArrays {
     p.angular_velocity = to_host(backend, angular_velocity);
     p.material = to_host(backend, material);
     return p;
+  }
+
+ private:
+  // Both views from one list of fields (a is *this, const or not).
+  template <class View, class Arrays>
+  static View make_view(Arrays& a) {
+    return {raw(a.position),     raw(a.velocity),    raw(a.angular_velocity), raw(a.force),
+            raw(a.torque),       raw(a.radius),      raw(a.mass),             raw(a.thermal_mass),
+            raw(a.temperature),  raw(a.heat_flow),   raw(a.conductivity),     raw(a.material),
+            raw(a.flags),        a.size()};
   }
 };
 

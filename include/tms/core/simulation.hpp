@@ -251,14 +251,14 @@ class Simulation {
   // ---- diagnostics (deterministic reductions) ---------------------------------------------------
   // Kinetic energy with the mechanical masses, translation plus rotation [J].
   double kinetic_energy() const {
-    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    const ConstParticleView p = particles_.view();
     return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
       const double I = 0.4 * p.mass[i] * p.radius[i] * p.radius[i];
       return 0.5 * p.mass[i] * norm2(p.velocity[i]) + 0.5 * I * norm2(p.angular_velocity[i]);
     });
   }
   Vec3 linear_momentum() const {
-    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    const ConstParticleView p = particles_.view();
     return {reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].x; }),
             reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].y; }),
             reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) { return p.mass[i] * p.velocity[i].z; })};
@@ -268,7 +268,7 @@ class Simulation {
     return {angular_momentum_component(0), angular_momentum_component(1), angular_momentum_component(2)};
   }
   double angular_momentum_component(int c) const {
-    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    const ConstParticleView p = particles_.view();
     return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
       const Vec3 l = p.mass[i] * cross(p.position[i], p.velocity[i]) +
                      (0.4 * p.mass[i] * p.radius[i] * p.radius[i]) * p.angular_velocity[i];
@@ -277,7 +277,7 @@ class Simulation {
   }
   // Sum of m_i c_p(T_i) T_i [J] (the heat content for a constant c_p).
   double total_heat_content() const {
-    const ParticleView p = const_cast<ParticleArrays<B>&>(particles_).view();
+    const ConstParticleView p = particles_.view();
     const typename Heat::Params h = heat_;
     return reduce_sum(backend_, p.size, TMS_LAMBDA(std::size_t i) {
       return p.thermal_mass[i] * Heat::heat_capacity(h, p.temperature[i]) * p.temperature[i];
@@ -289,7 +289,7 @@ class Simulation {
       return HUGE_VAL;
     } else {
       const std::size_t n = particles_.size();
-      const ParticleView p = particles_.view();
+      const ConstParticleView p = particles_.view();
       const PairListView l = list_.view();
       const typename Heat::Params h = heat_;
       const double dt = config_.time_step;
@@ -319,7 +319,10 @@ class Simulation {
   // Geometry of pair (i, j); public so that observers compute overlaps the same way. In two parts:
   // pair_overlap (positions and radii: all that an open pair needs) and complete_geometry (the rest), so
   // that the pair passes read no velocity, spin, mass or temperature of a listed pair that does not touch.
-  static TMS_HD TMS_INLINE void pair_overlap(const ParticleView& p, int i, int j, ContactGeometry& g) {
+  // These read only; they take either view so that a kernel's writing view is read in place (converting
+  // it to a ConstParticleView per pair changes what GCC makes of the fused kernel's loop).
+  template <bool Const>
+  static TMS_HD TMS_INLINE void pair_overlap(const BasicParticleView<Const>& p, int i, int j, ContactGeometry& g) {
     const Vec3 d = p.position[j] - p.position[i];
     g.distance = norm(d);
     g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
@@ -327,7 +330,9 @@ class Simulation {
     g.radius_j = p.radius[j];
     g.overlap = g.radius_i + g.radius_j - g.distance;
   }
-  static TMS_HD TMS_INLINE void complete_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
+  template <bool Const>
+  static TMS_HD TMS_INLINE void complete_geometry(const BasicParticleView<Const>& p, int i, int j, double dt,
+                                                  ContactGeometry& g) {
     g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
     const double m_i = p.mass[i], m_j = p.mass[j];
     g.effective_mass = m_i * m_j / (m_i + m_j);
@@ -343,7 +348,8 @@ class Simulation {
     g.conductivity_j = p.conductivity[j];
     g.dt = dt;
   }
-  static TMS_HD TMS_INLINE void make_geometry(const ParticleView& p, int i, int j, double dt, ContactGeometry& g) {
+  static TMS_HD TMS_INLINE void make_geometry(const ConstParticleView& p, int i, int j, double dt,
+                                              ContactGeometry& g) {
     pair_overlap(p, i, j, g);
     complete_geometry(p, i, j, dt, g);
   }
@@ -411,7 +417,7 @@ class Simulation {
     state_type* ns = raw(new_state);
     unsigned char* na = raw(new_active);
     if (at_start) {
-      const ParticleView p = particles_.view();
+      const ConstParticleView p = particles_.view();
       const PairListView l = list_.view();
       const typename Law::Params law = law_;
       const double dt = config_.time_step;
@@ -468,17 +474,19 @@ class Simulation {
 
   // Evaluates listed pair (i, j) with its state s (active: s holds a contact's history); returns false
   // when the pair does not touch (nothing acts, s is left alone).
+  template <bool Const>
   static TMS_HD TMS_INLINE bool evaluate_pair(const typename Law::Params& law, const typename Heat::Params& h,
-                                              const ParticleView& p, int i, int j, double dt, bool active,
+                                              const BasicParticleView<Const>& p, int i, int j, double dt, bool active,
                                               state_type& s, PairAction& a) {
     ContactGeometry g;
     pair_overlap(p, i, j, g);
     return evaluate_overlapping(law, h, p, i, j, dt, active, s, a, g);
   }
   // The same with g's overlap part (pair_overlap) already filled in.
+  template <bool Const>
   static TMS_HD TMS_INLINE bool evaluate_overlapping(const typename Law::Params& law, const typename Heat::Params& h,
-                                                     const ParticleView& p, int i, int j, double dt, bool active,
-                                                     state_type& s, PairAction& a, ContactGeometry& g) {
+                                                     const BasicParticleView<Const>& p, int i, int j, double dt,
+                                                     bool active, state_type& s, PairAction& a, ContactGeometry& g) {
     if (!(g.overlap > 0)) return false;
     complete_geometry(p, i, j, dt, g);
     if (!active) s = Law::initial_state(law, g, false);
@@ -578,7 +586,7 @@ class Simulation {
 
   // GatherSchedule, pass 1: every listed pair once; results stored per pair.
   void pair_kernel() {
-    const ParticleView p = particles_.view();
+    const ConstParticleView p = particles_.view();
     const PairListView l = list_.view();
     const typename Law::Params law = law_;
     const typename Heat::Params h = heat_;
@@ -795,7 +803,7 @@ class Simulation {
   void guard() {
     if constexpr (heat_checked)
       if (config_.check_heat_stability) check_heat_step();
-    const ParticleView p = particles_.view();
+    const ConstParticleView p = particles_.view();
     const double dt = config_.time_step;
     const double worst = reduce_max(backend_, p.size, TMS_LAMBDA(std::size_t i) -> double {
       const Vec3 x = p.position[i], v = p.velocity[i], w = p.angular_velocity[i];
