@@ -669,10 +669,13 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
     ~Restore() { std::signal(SIGINT, h); }
   } restore{previous};
 
+  Observation last{};  // the latest observation, for the progress line (also before the first series row)
   if (sim.step_count() == 0) {
-    record(0, true, profile_steps.count(0) > 0, true, csv_every > 0);
+    last = record(0, true, profile_steps.count(0) > 0, true, csv_every > 0);
     flush();
     writer.drain();  // a bad output folder fails here, before the first step
+  } else {
+    last = record(sim.step_count(), false, false, false, false);  // a resumed run: observed, nothing written
   }
   const auto wall0 = std::chrono::steady_clock::now();
   auto last_progress = wall0;
@@ -680,7 +683,6 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   bool interrupted = false, wall_limit = false;
   double output_seconds = 0;  // wall time spent observing and writing (the rest is stepping)
   double observe_seconds = 0, checkpoint_seconds = 0;  // its parts: observables and snapshot data, checkpoint downloads
-  Observation last{};
   while (sim.step_count() < end_step) {
     sim.step();
     const std::size_t s = sim.step_count();
