@@ -11,6 +11,10 @@
 //     reduced on the backend (tms/analysis/particle_sums.hpp, contact_sums.hpp);
 //   BM_SeriesRow_HostDownload: the same from the particles downloaded to the host (the earlier way:
 //     Simulation::particle_geometry and the host functions), contact sums still on the backend.
+//   BM_FusedPass_<Law><Heat>_parts (CUDA, 1.16M): the fused pass with parts of the physics taken out, so
+//     that the differences say what each part costs: NoForceNoHeat (the list walk, the neighbours' loads,
+//     the geometry and the integration, no law), TmsContactNoHeat (the law, no conduction),
+//     HertzMindlinConduction (every touching pair elastic: no Arrhenius factor, no sintering viscosity).
 // The temperature rises linearly with height from T_min - 30 K to T_min + 30 K, so the bed holds
 // contacts of every regime and conduction moves the T_min front (contacts switch during the run).
 // N <= 100000: the shared beds; larger N (the paper's 1.16M): a generated green body.
@@ -29,6 +33,7 @@
 #include "tms/analysis/contact_sums.hpp"
 #include "tms/analysis/particle_sums.hpp"
 #include "tms/analysis/profiles.hpp"
+#include "tms/contact/no_force.hpp"
 #include "tms/contact/tms_law.hpp"
 #include "tms/sample/packing.hpp"
 #include "tms/core/schedule.hpp"
@@ -69,11 +74,21 @@ double series_row_download(const Sim& sim, double R0) {
          sim.kinetic_energy();
 }
 
-// SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %).
-template <class B, class Schedule, Phase phase, int SkinPercent = 0>
+using TmsLaw = tms::TmsContact<>;
+using TmsHeat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
+
+// The law's parameters: the alumina defaults (MODEL.md 3.1) for the laws the breakdown uses.
+template <class Law>
+typename Law::Params law_params() {
+  if constexpr (std::is_same_v<Law, TmsLaw>) return Law::make();
+  else if constexpr (std::is_same_v<Law, tms::HertzMindlin>) return tms::HertzMindlin::make(3.8e11, 0.23, 0.1);
+  else return {};
+}
+
+// SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %). Law and
+// Heat: the step's physics (the TMS law with conduction unless a breakdown variant takes a part out).
+template <class B, class Schedule, Phase phase, int SkinPercent = 0, class Law = TmsLaw, class Heat = TmsHeat>
 void tms_step(benchmark::State& state) {
-  using Law = tms::TmsContact<>;
-  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
   tms::ParticleSet bed;
@@ -84,16 +99,17 @@ void tms_step(benchmark::State& state) {
     spec.container = tms::cylinder_for(n, spec.radius);
     bed = tms::generate_packing(tms::bench::backend_with<B>(threads), spec);
   }
-  const Law::Params law = Law::make();
-  const double T_min = law.selector.minimum_temperature;
+  const typename Law::Params law = law_params<Law>();
+  const double T_min = TmsLaw::make().selector.minimum_temperature;
   double z_lo = bed.position[0].z, z_hi = z_lo;
   for (const tms::Vec3& x : bed.position) z_lo = std::min(z_lo, x.z), z_hi = std::max(z_hi, x.z);
   bed.complete();
   for (std::size_t i = 0; i < bed.size(); ++i)
     bed.temperature[i] = T_min - 30.0 + 60.0 * (bed.position[i].z - z_lo) / (z_hi - z_lo);
 
-  Heat::Params heat;
-  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // S_l of the paper's 22 um sample
+  typename Heat::Params heat;
+  if constexpr (Heat::has_pair_mechanisms)
+    heat.template mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // S_l of the paper's 22 um sample
   tms::SimulationConfig config;
   config.time_step = 1e-3;
   config.mass_scale = 1.8e19;
@@ -120,9 +136,11 @@ void tms_step(benchmark::State& state) {
     };
     tms::bench::time_repeated(state, sim, once);
   }
-  const tms::RegimeCounts regimes = tms::count_regimes(sim.contacts());
-  state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
-  state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
+  if constexpr (requires(const typename Law::State& x) { x.regime; }) {
+    const tms::RegimeCounts regimes = tms::count_regimes(sim.contacts());
+    state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
+    state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
+  }
   state.counters["bytes_per_particle"] = static_cast<double>(sim.memory_bytes()) / static_cast<double>(n);
   state.counters["neighbor_builds"] = static_cast<double>(sim.neighbor_builds());
   state.counters["steps"] = static_cast<double>(sim.step_count());
@@ -178,6 +196,12 @@ inline const bool registered = [] {
   add_big("BM_TmsStep_TmsContactFused_256x0", &tms_step<B, F256x0, Phase::step>);
   add_big("BM_TmsStep_TmsContactFused_skin10", &tms_step<B, FusedSchedule, Phase::step, 10>);
   add_big("BM_FusedPass_TmsContact_skin10", &tms_step<B, FusedSchedule, Phase::fused_pass, 10>);
+  // The breakdown: the same pass with parts of the physics taken out.
+  using Fp = FusedSchedule;
+  constexpr Phase fp = Phase::fused_pass;
+  add_big("BM_FusedPass_NoForceNoHeat_parts", &tms_step<B, Fp, fp, 0, tms::NoForce, tms::NoHeat>);
+  add_big("BM_FusedPass_TmsContactNoHeat_parts", &tms_step<B, Fp, fp, 0, TmsLaw, tms::NoHeat>);
+  add_big("BM_FusedPass_HertzMindlinConduction_parts", &tms_step<B, Fp, fp, 0, tms::HertzMindlin, TmsHeat>);
 #endif
   return true;
 }();
