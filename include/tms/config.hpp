@@ -39,8 +39,3 @@
 #else
 #define TMS_RESTRICT
 #endif
-
-// The pair passes read the neighbours' fields through the GPU's read-only data path (1) or plain loads (0).
-#ifndef TMS_CUDA_READ_ONLY_LOADS
-#define TMS_CUDA_READ_ONLY_LOADS 1
-#endif

@@ -320,36 +320,32 @@ class Simulation {
   // pair_overlap (positions and radii: all that an open pair needs) and complete_geometry (the rest), so
   // that the pair passes read no velocity, spin, mass or temperature of a listed pair that does not touch.
   // These read only; they take either view so that a kernel's writing view is read in place (converting
-  // it to a ConstParticleView per pair changes what GCC makes of the fused kernel's loop). They load
-  // through load_read_only (on the GPU the read-only data path): no kernel that calls them writes the
-  // fields they read (the fused pass writes the new state to second buffers).
+  // it to a ConstParticleView per pair changes what GCC makes of the fused kernel's loop).
   template <bool Const>
   static TMS_HD TMS_INLINE void pair_overlap(const BasicParticleView<Const>& p, int i, int j, ContactGeometry& g) {
-    const Vec3 d = load_read_only(p.position, j) - load_read_only(p.position, i);
+    const Vec3 d = p.position[j] - p.position[i];
     g.distance = norm(d);
     g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
-    g.radius_i = load_read_only(p.radius, i);
-    g.radius_j = load_read_only(p.radius, j);
+    g.radius_i = p.radius[i];
+    g.radius_j = p.radius[j];
     g.overlap = g.radius_i + g.radius_j - g.distance;
   }
   template <bool Const>
   static TMS_HD TMS_INLINE void complete_geometry(const BasicParticleView<Const>& p, int i, int j, double dt,
                                                   ContactGeometry& g) {
     g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
-    const double m_i = load_read_only(p.mass, i), m_j = load_read_only(p.mass, j);
+    const double m_i = p.mass[i], m_j = p.mass[j];
     g.effective_mass = m_i * m_j / (m_i + m_j);
-    const Vec3 v_i = load_read_only(p.velocity, i), v_j = load_read_only(p.velocity, j);
-    g.relative_velocity = v_j - v_i;
+    g.relative_velocity = p.velocity[j] - p.velocity[i];
     // Lever arms to the contact point, R - delta/2 (their sum is the distance, so torques conserve
     // angular momentum exactly; MODEL.md 2 writes R_i, R_j, which differs by O(delta/R)).
     const double half = 0.5 * g.overlap;
-    g.contact_velocity = g.relative_velocity +
-                         cross(load_read_only(p.angular_velocity, j), -(g.radius_j - half) * g.normal) -
-                         cross(load_read_only(p.angular_velocity, i), (g.radius_i - half) * g.normal);
-    g.temperature_i = load_read_only(p.temperature, i);
-    g.temperature_j = load_read_only(p.temperature, j);
-    g.conductivity_i = load_read_only(p.conductivity, i);
-    g.conductivity_j = load_read_only(p.conductivity, j);
+    g.contact_velocity = g.relative_velocity + cross(p.angular_velocity[j], -(g.radius_j - half) * g.normal) -
+                         cross(p.angular_velocity[i], (g.radius_i - half) * g.normal);
+    g.temperature_i = p.temperature[i];
+    g.temperature_j = p.temperature[j];
+    g.conductivity_i = p.conductivity[i];
+    g.conductivity_j = p.conductivity[j];
     g.dt = dt;
   }
   static TMS_HD TMS_INLINE void make_geometry(const ConstParticleView& p, int i, int j, double dt,
@@ -532,7 +528,7 @@ class Simulation {
       if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic and open pairs add nothing
         const Sym3 c = Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
         sum.damping += c;
-        sum.damping_rhs += c * load_read_only(velocity, other);
+        sum.damping_rhs += c * velocity[other];
       }
     }
   }

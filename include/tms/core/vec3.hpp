@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cmath>
-#include <cstddef>
 
 #include "tms/config.hpp"
 
@@ -70,23 +69,5 @@ struct Sym3 {
             (c02 * b.x + c12 * b.y + c22 * b.z) / det};
   }
 };
-
-// Element i of an array that no thread writes during the kernel (a neighbour's position, velocity, radius
-// in the pair passes): on the GPU through the read-only data path (ld.global.nc), elsewhere a plain load.
-// The value is the same either way.
-TMS_HD TMS_INLINE double load_read_only(const double* a, std::size_t i) {
-#if defined(__CUDA_ARCH__) && TMS_CUDA_READ_ONLY_LOADS
-  return __ldg(a + i);
-#else
-  return a[i];
-#endif
-}
-TMS_HD TMS_INLINE Vec3 load_read_only(const Vec3* a, std::size_t i) {
-#if defined(__CUDA_ARCH__) && TMS_CUDA_READ_ONLY_LOADS
-  return {__ldg(&a[i].x), __ldg(&a[i].y), __ldg(&a[i].z)};
-#else
-  return a[i];
-#endif
-}
 
 }  // namespace tms
