@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.add_option("scenario", opt.scenario_file, "scenario file (TOML); keys and defaults: docs/fast_firing.md");
   app.add_option("--out,-o", opt.out_dir, "output folder (default: fire-out)");
   app.add_option("--set,-s", opt.sets, "override a scenario key, e.g. --set furnace.hold_temperature=1523.15 (repeatable)")
-      ->take_all();
+      ->take_all()
+      ->allow_extra_args(false);  // one value per --set, so that a scenario file after it is not taken for one
   app.add_option("--backend", opt.backend, "openmp or cuda (cuda only in a CUDA build)");
   app.add_option("--threads,-j", opt.threads, "OpenMP threads (0: OMP_NUM_THREADS or all cores)");
   app.add_option("--resume", opt.resume_dir, "continue the run in this output folder from its checkpoint");
