@@ -14,9 +14,7 @@
 //   BM_FusedPass_<Law><Heat>_parts (CUDA, 1.16M): the fused pass with parts of the physics taken out, so
 //     that the differences say what each part costs: NoForceNoHeat (the list walk, the neighbours' loads,
 //     the geometry and the integration, no law), TmsContactNoHeat (the law, no conduction),
-//     HertzMindlinConduction (every touching pair elastic: no Arrhenius factor, no sintering viscosity);
-//   BM_FusedPass_TmsContact_compact*, BM_TmsStep_TmsContactFused_compact* (CUDA, 1.16M): the compacted
-//     fused pass (CompactTouching), with tms::Cuda's shape, one lane (L1) and the 0.1 R skin (skin10).
+//     HertzMindlinConduction (every touching pair elastic: no Arrhenius factor, no sintering viscosity).
 // The temperature rises linearly with height from T_min - 30 K to T_min + 30 K, so the bed holds
 // contacts of every regime and conduction moves the T_min front (contacts switch during the run).
 // N <= 100000: the shared beds; larger N (the paper's 1.16M): a generated green body.
@@ -204,15 +202,6 @@ inline const bool registered = [] {
   add_big("BM_FusedPass_NoForceNoHeat_parts", &tms_step<B, Fp, fp, 0, tms::NoForce, tms::NoHeat>);
   add_big("BM_FusedPass_TmsContactNoHeat_parts", &tms_step<B, Fp, fp, 0, TmsLaw, tms::NoHeat>);
   add_big("BM_FusedPass_HertzMindlinConduction_parts", &tms_step<B, Fp, fp, 0, tms::HertzMindlin, TmsHeat>);
-  // The compacted pass (tms/core/schedule.hpp: the overlaps first, then the law for the touching pairs
-  // only), with tms::Cuda's shape and with one lane, at both skins.
-  using Compact = BasicFusedSchedule<typename FusedSchedule::launch, true>;
-  using CompactL1 = BasicFusedSchedule<LaunchShape<256, 2, 1>, true>;
-  add_big("BM_FusedPass_TmsContact_compact", &tms_step<B, Compact, fp>);
-  add_big("BM_TmsStep_TmsContactFused_compact", &tms_step<B, Compact, Phase::step>);
-  add_big("BM_FusedPass_TmsContact_compactL1", &tms_step<B, CompactL1, fp>);
-  add_big("BM_FusedPass_TmsContact_compact_skin10", &tms_step<B, Compact, fp, 10>);
-  add_big("BM_TmsStep_TmsContactFused_compact_skin10", &tms_step<B, Compact, Phase::step, 10>);
 #endif
   return true;
 }();

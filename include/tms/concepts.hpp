@@ -129,15 +129,14 @@ struct pair_block {
 template <class B>
 inline constexpr std::size_t pair_block_v = pair_block<B>::value;
 
-// The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size),
-// lanes.broadcast(x, r), lane r's x in every lane of the item, and lanes.ballot(b), whose bit r is lane
-// r's b (every lane of the item must call them). One lane: the host backends' case.
+// The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size), and
+// lanes.broadcast(x, r), lane r's x in every lane of the item (every lane of the item must call it).
+// One lane: the host backends' case.
 struct SingleLane {
   static constexpr unsigned size = 1;
   TMS_HD TMS_INLINE unsigned rank() const { return 0; }
   template <class T>
   TMS_HD TMS_INLINE T broadcast(T x, unsigned) const { return x; }
-  TMS_HD TMS_INLINE unsigned ballot(bool b) const { return b ? 1u : 0u; }
 };
 
 // The lanes type a backend hands to parallel_for_lanes for a LaunchShape (SingleLane unless the backend

@@ -182,33 +182,6 @@ TEST_CASE_TEMPLATE("Schedule: the fused pass with 4 lanes per particle agrees wi
       B{}, ps, law, heat, cfg);
   one.run(300);
   CHECK(difference(lanes.particles(), one.particles()) == 0.0);
-  // The compacted pass (overlaps first, then the law for the touching pairs only) adds the same pairs in
-  // the same order: the same particles and the same contact states, bit for bit, with 4 lanes and with 1.
-  using Compact4 = tms::BasicFusedSchedule<tms::LaunchShape<64, 0, 4>, true>;
-  using Compact1 = tms::BasicFusedSchedule<tms::LaunchShape<64, 0, 1>, true>;
-  static_assert(tms::compacts_touching<Compact4> && !tms::compacts_touching<Lanes4> &&
-                !tms::compacts_touching<tms::GatherSchedule>);
-  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Compact4> compact4(B{}, ps, law, heat, cfg);
-  tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Compact1> compact1(B{}, ps, law, heat, cfg);
-  compact4.run(300);
-  compact1.run(300);
-  CHECK(difference(compact4.particles(), lanes.particles()) == 0.0);
-  CHECK(difference(compact1.particles(), lanes.particles()) == 0.0);
-  const auto c_lanes = lanes.contacts(), c_compact = compact4.contacts();
-  REQUIRE(c_lanes.size() == c_compact.size());
-  std::size_t differing = 0, open = 0, sintering = 0;
-  for (std::size_t k = 0; k < c_lanes.size(); ++k) {
-    const auto &x = c_lanes[k], &y = c_compact[k];
-    const bool same = x.i == y.i && x.j == y.j && x.active == y.active && x.state.regime == y.state.regime &&
-                      x.state.elastic.plastic_overlap == y.state.elastic.plastic_overlap &&
-                      tms::norm(x.state.elastic.tangential_spring - y.state.elastic.tangential_spring) == 0.0;
-    differing += same ? 0 : 1;
-    open += x.active ? 0 : 1;
-    sintering += x.state.regime == tms::Regime::sintering ? 1 : 0;
-  }
-  CHECK(differing == 0);
-  CHECK(open > 0);       // the list holds open pairs, which the compacted pass skips
-  CHECK(sintering > 0);  // and both regimes
   // A thinner skin lists fewer non-touching pairs, so other pairs share a lane group: same trajectory.
   cfg.skin = 0.05 * 1e-7;
   tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Lanes4> thin(B{}, ps, law, heat, cfg);

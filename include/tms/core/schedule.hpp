@@ -35,22 +35,13 @@ using GatherSchedule = BasicGatherSchedule<>;
 // lane adds all of their actions in list order) buy parallelism. The sums keep the list order
 // whatever the lanes, as GatherSchedule's do. benchmarks/RESULTS.md has the measurements behind
 // tms::Cuda's choice.
-// CompactTouching: each particle first finds which of its listed pairs touch (the overlap only), then
-// its lanes evaluate the touching ones only, in list order. The same sums in the same order (the same
-// bits); on a GPU no thread idles on an open pair while the others of its warp evaluate the law.
-template <class Launch = LaunchShape<>, bool CompactTouching = false>
+template <class Launch = LaunchShape<>>
 struct BasicFusedSchedule {
   static constexpr bool fused = true;
-  static constexpr const char* name = CompactTouching ? "fused-compact" : "fused";
-  static constexpr bool compact_touching = CompactTouching;
+  static constexpr const char* name = "fused";
   using launch = Launch;
 };
 using FusedSchedule = BasicFusedSchedule<>;
-
-// Whether a schedule evaluates only the touching pairs after a pass over the overlaps (false unless it
-// says so).
-template <class S>
-inline constexpr bool compacts_touching = requires { requires S::compact_touching; };
 
 template <class S>
 concept PairSchedule = requires {

@@ -14,10 +14,8 @@
 // message naming the step, the particle and what to change.
 #pragma once
 
-#include <bit>
 #include <cmath>
 #include <cstddef>
-#include <cstdint>
 #include <cstdio>
 #include <functional>
 #include <numbers>
@@ -535,15 +533,6 @@ class Simulation {
     }
   }
 
-  // The index of the lowest set bit of m (m != 0).
-  static TMS_HD TMS_INLINE int lowest_set_bit(std::uint64_t m) {
-#if defined(__CUDA_ARCH__)
-    return __ffsll(static_cast<long long>(m)) - 1;
-#else
-    return std::countr_zero(m);
-#endif
-  }
-
   // Lane r's pair action in every lane of a particle (FusedSchedule with lanes_per_item > 1).
   template <class Lanes>
   static TMS_HD TMS_INLINE Vec3 broadcast_vec(const Lanes& lanes, const Vec3& v, unsigned r) {
@@ -757,30 +746,28 @@ class Simulation {
       sum.force = p.mass[i] * gravity;
       const int row = l.offsets[i], own = l.offsets[i + 1] - row;
       const int rrow = l.reverse_offsets[i], total = own + (l.reverse_offsets[i + 1] - rrow);
-      // Pair t of the particle's two rows (its own row, then the transposed one): its index in the list.
-      auto pair_index = [&](int t, bool& is_first) {
-        is_first = t < own;
-        return is_first ? row + t : l.reverse_pairs[rrow + t - own];
-      };
-      // One copy of the pair code for both rows, so both sides of a pair are evaluated by identical
-      // instructions (exactly opposite forces); i's own pairs also get their new contact state.
-      auto evaluate = [&](int t, PairAction& a, bool& is_first, int& other) {
-        const int k = pair_index(t, is_first);
-        const int a_i = l.first[k], a_j = l.second[k];
-        state_type s = st[k];
-        const bool touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
-        if (is_first) {
-          st_next[k] = s;
-          act_next[k] = touching ? touching_flag : 0;
+      // One loop and one copy of the pair code for both rows, so both sides of a pair are evaluated
+      // by identical instructions (exactly opposite forces). With several lanes per particle, the
+      // lanes evaluate `lanes` consecutive pairs at a time and then every lane adds their actions in
+      // list order: the same sums, in the same order, as with one lane (so results do not depend on
+      // how many listed pairs do not touch, i.e. on when the list was built).
+      for (int base = 0; base < total; base += static_cast<int>(lanes.size)) {
+        const int t = base + static_cast<int>(lanes.rank());
+        PairAction a;
+        bool touching = false, is_first = false;
+        int other = 0;
+        if (t < total) {
+          is_first = t < own;
+          const int k = is_first ? row + t : l.reverse_pairs[rrow + t - own];
+          const int a_i = l.first[k], a_j = l.second[k];
+          state_type s = st[k];
+          touching = evaluate_pair(law, h, p, a_i, a_j, dt, act[k] != 0, s, a);
+          if (is_first) {
+            st_next[k] = s;
+            act_next[k] = touching ? touching_flag : 0;
+          }
+          other = is_first ? a_j : a_i;
         }
-        other = is_first ? a_j : a_i;
-        return touching;
-      };
-      // Each lane adds the actions of all the lanes' pairs of a round, in lane order: with the pairs
-      // of a round consecutive in list order, the same sums in the same order as with one lane (so
-      // results do not depend on the lanes, nor on how many listed pairs do not touch, i.e. on when
-      // the list was built).
-      auto add_round = [&](bool touching, bool is_first, const PairAction& a, int other) {
         if constexpr (Lanes::size == 1) {
           if (touching) add_pair(sum, is_first, R, a, p.velocity, other);
         } else {
@@ -788,50 +775,6 @@ class Simulation {
             if (lanes.broadcast(touching, r))
               add_pair(sum, lanes.broadcast(is_first, r), R, broadcast_action(lanes, a, r), p.velocity,
                        lanes.broadcast(other, r));
-        }
-      };
-      constexpr int L = static_cast<int>(Lanes::size);
-      const int rank = static_cast<int>(lanes.rank());
-      if (compacts_touching<Schedule> && total <= 64) {
-        // First every pair's overlap (all that an open pair costs; an open own pair keeps its state),
-        // then only the touching pairs, L at a time in list order: no lane waits on an open pair while
-        // the others evaluate the law. The same pairs in the same order as the loop below.
-        std::uint64_t touching_left = 0;
-        for (int base = 0; base < total; base += L) {
-          const int t = base + rank;
-          bool hit = false;
-          if (t < total) {
-            bool is_first = false;
-            const int k = pair_index(t, is_first);
-            ContactGeometry g;
-            pair_overlap(p, l.first[k], l.second[k], g);
-            hit = g.overlap > 0;
-            if (is_first && !hit) {
-              st_next[k] = st[k];
-              act_next[k] = 0;
-            }
-          }
-          touching_left |= static_cast<std::uint64_t>(lanes.ballot(hit)) << base;
-        }
-        while (touching_left != 0) {
-          std::uint64_t mine = touching_left;  // lane r takes the r-th touching pair left
-          for (int r = 0; r < rank && mine != 0; ++r) mine &= mine - 1;
-          PairAction a;
-          bool touching = false, is_first = false;
-          int other = 0;
-          if (mine != 0) touching = evaluate(lowest_set_bit(mine), a, is_first, other);
-          add_round(touching, is_first, a, other);
-          for (int r = 0; r < L && touching_left != 0; ++r) touching_left &= touching_left - 1;
-        }
-      } else {
-        // The lanes evaluate L consecutive pairs at a time, open or touching.
-        for (int base = 0; base < total; base += L) {
-          const int t = base + rank;
-          PairAction a;
-          bool touching = false, is_first = false;
-          int other = 0;
-          if (t < total) touching = evaluate(t, a, is_first, other);
-          add_round(touching, is_first, a, other);
         }
       }
       if (lanes.rank() != 0) return;

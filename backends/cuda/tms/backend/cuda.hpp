@@ -125,16 +125,6 @@ struct WarpLanes {
     return x;
 #endif
   }
-  // Bit r: lane r's b.
-  TMS_HD TMS_INLINE unsigned ballot(bool b) const {
-#if defined(__CUDA_ARCH__)
-    const unsigned warp = __ballot_sync(mask, b);
-    if constexpr (Lanes == 32) return warp;
-    else return (warp >> (__ffs(static_cast<int>(mask)) - 1)) & ((1u << Lanes) - 1u);
-#else
-    return b ? 1u : 0u;
-#endif
-  }
 };
 
 template <unsigned Lanes>
