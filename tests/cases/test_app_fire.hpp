@@ -11,8 +11,12 @@
 #include <filesystem>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../../examples/fast_firing/fire_run.hpp"
+#if __has_include(<CLI/CLI.hpp>)
+#include "../../examples/fast_firing/fire_cli.hpp"
+#endif
 
 namespace tms_test_fire {
 
@@ -196,5 +200,40 @@ TEST_CASE("tms-fire: bad input is a clear message and a non-zero exit, with no h
   o.resume_dir = (d / "nothing").string();
   CHECK(tms_test_fire::run(o).code == fire::exit_usage);
 }
+
+#if __has_include(<CLI/CLI.hpp>)
+TEST_CASE("tms-fire: the command line takes options before and after the scenario, one value per --set") {
+  auto parse = [](std::vector<const char*> args, fire::Options& o, std::string& err) {
+    std::ostringstream out_s, err_s;
+    o.out = &out_s;
+    o.err = &err_s;
+    args.insert(args.begin(), "tms-fire");
+    const int code = fire::parse_command_line(static_cast<int>(args.size()), args.data(), o);
+    err = err_s.str();
+    return code;
+  };
+  std::string err;
+  fire::Options o;
+  CHECK(parse({"--set", "time.end_time=540", "run.toml", "--set", "furnace.hold_temperature=1300", "-o", "out",
+               "--backend", "cuda", "--max-wall-time", "590"},
+              o, err) == -1);
+  CHECK(o.scenario_file == "run.toml");  // not taken for a second value of the --set before it
+  CHECK(o.sets == std::vector<std::string>{"time.end_time=540", "furnace.hold_temperature=1300"});
+  CHECK(o.out_dir == "out");
+  CHECK(o.backend == "cuda");
+  CHECK(o.max_wall_time == 590.0);
+  fire::Options defaults;
+  CHECK(parse({}, defaults, err) == -1);  // no scenario: the built-in default
+  CHECK(defaults.scenario_file.empty());
+  CHECK(defaults.out_dir == "fire-out");
+  fire::Options bad;
+  CHECK(parse({"--max-wall-time", "-5"}, bad, err) == fire::exit_usage);
+  CHECK(err.find("--max-wall-time") != std::string::npos);
+  fire::Options two;  // two scenario files: a usage error, not a silent choice
+  CHECK(parse({"a.toml", "b.toml"}, two, err) == fire::exit_usage);
+  fire::Options help;
+  CHECK(parse({"--help"}, help, err) == 0);
+}
+#endif
 
 #endif
