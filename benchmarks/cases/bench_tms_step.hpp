@@ -77,11 +77,11 @@ double series_row_download(const Sim& sim, double R0) {
 using TmsLaw = tms::TmsContact<>;
 using TmsHeat = tms::Heat<tms::AluminaProperties, tms::Conduction>;
 
-// The law's parameters: the alumina defaults (MODEL.md 3.1) for the laws the breakdown uses.
+// The law's parameters: the alumina defaults (MODEL.md 3.1), for Hertz-Mindlin the TMS law's elastic part.
 template <class Law>
 typename Law::Params law_params() {
   if constexpr (std::is_same_v<Law, TmsLaw>) return Law::make();
-  else if constexpr (std::is_same_v<Law, tms::HertzMindlin>) return tms::HertzMindlin::make(3.8e11, 0.23, 0.1);
+  else if constexpr (std::is_same_v<Law, tms::HertzMindlin>) return TmsLaw::make().elastic;
   else return {};
 }
 

@@ -57,8 +57,6 @@
 
 namespace fire {
 
-inline constexpr const char* version = TMS_VERSION_STRING;
-
 // The built-in default: a scaled-down 1350 °C instantaneous firing of a 3 um Al2O3 cylinder (about
 // 3000 particles; smaller cylinders do not pack to 0.62) standing for a 10 mm sample (S_a = 3e-4,
 // S_l = 9e-8), with dt = 10 ms: the thermal limit min C/sum G is about 80 ms at the start (S_l is small)

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "fire_options.hpp"
-#include "tms/config.hpp"
 
 namespace fire {
 
@@ -31,7 +30,7 @@ inline int parse_command_line(int argc, const char* const* argv, Options& opt) {
       ->check(CLI::NonNegativeNumber);
   app.add_flag("--dry-run", opt.dry_run, "print the resolved scenario and the derived numbers, then exit");
   app.add_flag("--quiet,-q", opt.quiet, "no progress on stderr");
-  app.set_version_flag("--version", std::string("tms-fire ") + TMS_VERSION_STRING);
+  app.set_version_flag("--version", std::string("tms-fire ") + version);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,7 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "tms/config.hpp"
+
 namespace fire {
+
+inline constexpr const char* version = TMS_VERSION_STRING;
 
 struct Options {
   std::string scenario_file;          // empty: the built-in default
