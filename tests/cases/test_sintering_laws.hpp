@@ -353,4 +353,21 @@ TEST_CASE("sintering: time-scale report (MODEL.md 3.2 numbers) and refusal of un
   bad = in;
   bad.green_overlap = 0;
   CHECK_THROWS_WITH_AS(tms::time_scales(law, bad), doctest::Contains("green_overlap"), std::invalid_argument);
+
+  // A resumed run whose largest contact is at delta_max (0.32 R for r_c/R = 0.8): no time left to it, said so
+  // (the 2026-12-13 paper-size resume printed a negative time and a negative lag).
+  in.temperature = 1350 + celsius;
+  CHECK_FALSE(r.at_max_overlap);
+  in.green_overlap = 0.3243 * radius;
+  const tms::TimeScaleReport resumed = tms::time_scales(law, in);
+  CHECK(resumed.at_max_overlap);
+  CHECK(resumed.time_to_max_overlap == 0.0);
+  CHECK(resumed.inertial_lag_fraction == 0.0);
+  CHECK(resumed.text.find("at delta_max already") != std::string::npos);
+  CHECK(resumed.text.find("from delta_0 to delta_max") == std::string::npos);  // no time (once negative) printed
+  in.green_overlap = 0.31 * radius;  // just below: a short, positive time
+  const tms::TimeScaleReport near = tms::time_scales(law, in);
+  CHECK_FALSE(near.at_max_overlap);
+  CHECK(near.time_to_max_overlap > 0.0);
+  CHECK(near.time_to_max_overlap < 0.1 * r.time_to_max_overlap);
 }

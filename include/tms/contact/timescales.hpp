@@ -57,12 +57,13 @@ struct TimeScaleReport {
   double viscous_relaxation_minimum_temperature = 0;  // m*/c_n, r_c/R = max, T_min [s]
   double explicit_viscous_limit = 0;         // 2 m*/(z c_n), r_c/R = max, T_min [s]
   double sintering_time = 0;                 // delta_0 / (d delta/dt) at the start [s]
-  double time_to_max_overlap = 0;            // delta_0 -> delta_max, free pair [s]
-  double inertial_lag_fraction = 0;          // viscous_relaxation_green / time_to_max_overlap
+  double time_to_max_overlap = 0;            // delta_0 -> delta_max, free pair [s]; 0 if delta_0 >= delta_max
+  double inertial_lag_fraction = 0;          // viscous_relaxation_green / time_to_max_overlap (0 if that is 0)
   double henrich_mass_limit = 0;             // 8.6e-11 R^8 / (gamma_s Delta_b^2) [kg]
   double henrich_mass_scale_limit = 0;       // the same as a limit on S_m
   bool henrich_satisfied = false;            // S_m m <= henrich_mass_limit
-  bool inertia_negligible = false;           // lag below 5 % of the time to delta_max
+  bool inertia_negligible = false;           // lag below 5 % of the time to delta_max (true once at delta_max)
+  bool at_max_overlap = false;               // delta_0 >= delta_max: a resumed run whose largest contact is there
   double thermal_limit = 0;                  // as given (0: not given) [s]
   double time_step = 0;                      // dt [s]
   std::string text;                          // the report, one quantity a line
@@ -128,8 +129,11 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
 
   const double rate_constant = law.sintering.alpha * law.sintering.surface_energy * D / (2.0 * R);  // delta^2 d delta/dt
   r.sintering_time = d0 * d0 * d0 / rate_constant;
-  r.time_to_max_overlap = (dmax * dmax * dmax - d0 * d0 * d0) / (3.0 * rate_constant);
-  r.inertial_lag_fraction = r.viscous_relaxation_green / r.time_to_max_overlap;
+  // A resumed run passes its largest overlap now as delta_0, which can be at delta_max already: then
+  // no time is left to reach it, and no lag to compare with one.
+  r.at_max_overlap = d0 >= dmax;
+  r.time_to_max_overlap = r.at_max_overlap ? 0.0 : (dmax * dmax * dmax - d0 * d0 * d0) / (3.0 * rate_constant);
+  r.inertial_lag_fraction = r.at_max_overlap ? 0.0 : r.viscous_relaxation_green / r.time_to_max_overlap;
   r.inertia_negligible = r.inertial_lag_fraction < 0.05;
   r.henrich_mass_limit = 8.6e-11 * std::pow(R, 8) / (law.sintering.surface_energy * D * D);
   r.henrich_mass_scale_limit = r.henrich_mass_limit / real_mass;
@@ -140,7 +144,7 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
   t += detail::format_line("TMS time scales: R = %.4g m, S_m = %.3g, m* = %.4g kg, T = %.2f K\n", R, in.mass_scale,
                            m_eff, T);
   t += detail::format_line("  time step dt                       %.4g s\n", dt);
-  t += detail::format_line("  Hertz contact period               %.4g s green (delta_0/R = %.4f), %.4g s at delta_max\n",
+  t += detail::format_line("  Hertz contact period               %.4g s at delta_0 (delta_0/R = %.4f), %.4g s at delta_max\n",
                            r.contact_period_green, d0 / R, r.contact_period);
   t += detail::format_line("  tangential contact period          %.4g s at delta_max (with rotation)\n",
                            r.tangential_period);
@@ -157,11 +161,19 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
                              dt / in.thermal_limit);
   else
     t += "  thermal limit                      not given\n";
-  t += detail::format_line("  sintering time delta/(d delta/dt)  %.4g s at the start; %.4g s from delta_0 to delta_max\n",
-                           r.sintering_time, r.time_to_max_overlap);
-  t += detail::format_line("  inertia: lag ~ m*/c_n(green) = %.3g s = %.3g %% of the time to delta_max: %s\n",
-                           r.viscous_relaxation_green, 100.0 * r.inertial_lag_fraction,
-                           r.inertia_negligible ? "negligible" : "NOT negligible (lower S_m)");
+  if (r.at_max_overlap) {
+    t += detail::format_line("  sintering time delta/(d delta/dt)  %.4g s at the start; the largest contact is at delta_max "
+                             "already (delta_0/R = %.4f >= %.4f)\n",
+                             r.sintering_time, d0 / R, dmax / R);
+    t += detail::format_line("  inertia: lag ~ m*/c_n(delta_0) = %.3g s; no time to delta_max left to compare it with\n",
+                             r.viscous_relaxation_green);
+  } else {
+    t += detail::format_line("  sintering time delta/(d delta/dt)  %.4g s at the start; %.4g s from delta_0 to delta_max\n",
+                             r.sintering_time, r.time_to_max_overlap);
+    t += detail::format_line("  inertia: lag ~ m*/c_n(delta_0) = %.3g s = %.3g %% of the time to delta_max: %s\n",
+                             r.viscous_relaxation_green, 100.0 * r.inertial_lag_fraction,
+                             r.inertia_negligible ? "negligible" : "NOT negligible (lower S_m)");
+  }
   t += detail::format_line("  Henrich bound m <= 8.6e-11 R^8/(gamma_s Delta_b^2) = %.3g kg, i.e. S_m <= %.3g: %s\n",
                            r.henrich_mass_limit, r.henrich_mass_scale_limit,
                            r.henrich_satisfied ? "met" : "violated (the lag above is what it costs)");
