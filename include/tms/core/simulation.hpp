@@ -321,14 +321,33 @@ class Simulation {
   // that the pair passes read no velocity, spin, mass or temperature of a listed pair that does not touch.
   // These read only; they take either view so that a kernel's writing view is read in place (converting
   // it to a ConstParticleView per pair changes what GCC makes of the fused kernel's loop).
-  template <bool Const>
+  //
+  // SkipOpen (evaluate_pair: the fused pass, and the pair pass on the GPU): a pair that certainly does
+  // not touch gets only its radii and overlap = -infinity, without the square root and the division
+  // (a third to a half of the listed pairs lie in the skin; on the GPU these are long dependent
+  // chains); distance and normal are not filled, and no caller reads them (nor the value of the
+  // overlap) for an open pair. Every other pair gets the same bits as without SkipOpen, so results do
+  // not change. The test d2 > s^2 (1 + 1e-12), with s = R_i + R_j as computed below and d2 = |d|^2 as
+  // the square root reads it, is conservative: the computed fl(fl(s s) c), c = fl(1 + 1e-12), is at
+  // least s^2 (1 - u)^2 c > s^2 (u = 2^-53, the unit roundoff; s^2 lies far above the subnormals for
+  // any radius), so d2 > s^2, hence sqrt(d2) > s and, rounding being monotone and s a double, the
+  // correctly rounded fl(sqrt(d2)) >= s: the overlap fl(s - distance) is <= 0 as well. A NaN d2 fails
+  // the test and takes the full path.
+  template <bool SkipOpen = false, bool Const>
   static TMS_HD TMS_INLINE void pair_overlap(const BasicParticleView<Const>& p, int i, int j, ContactGeometry& g) {
     const Vec3 d = p.position[j] - p.position[i];
-    g.distance = norm(d);
-    g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
     g.radius_i = p.radius[i];
     g.radius_j = p.radius[j];
-    g.overlap = g.radius_i + g.radius_j - g.distance;
+    const double d2 = norm2(d), s = g.radius_i + g.radius_j;
+    if constexpr (SkipOpen) {
+      if (d2 > s * s * (1.0 + 1e-12)) {
+        g.overlap = -HUGE_VAL;
+        return;
+      }
+    }
+    g.distance = std::sqrt(d2);
+    g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
+    g.overlap = s - g.distance;
   }
   template <bool Const>
   static TMS_HD TMS_INLINE void complete_geometry(const BasicParticleView<Const>& p, int i, int j, double dt,
@@ -479,10 +498,10 @@ class Simulation {
                                               const BasicParticleView<Const>& p, int i, int j, double dt, bool active,
                                               state_type& s, PairAction& a) {
     ContactGeometry g;
-    pair_overlap(p, i, j, g);
+    pair_overlap</*SkipOpen=*/true>(p, i, j, g);
     return evaluate_overlapping(law, h, p, i, j, dt, active, s, a, g);
   }
-  // The same with g's overlap part (pair_overlap) already filled in.
+  // The same with g's overlap part (pair_overlap, open pairs skipped or not) already filled in.
   template <bool Const>
   static TMS_HD TMS_INLINE bool evaluate_overlapping(const typename Law::Params& law, const typename Heat::Params& h,
                                                      const BasicParticleView<Const>& p, int i, int j, double dt,
@@ -599,7 +618,10 @@ class Simulation {
     if constexpr (block > 1) {
       // Host backends: a block of pairs at a time, first every pair's distance, normal and overlap (short
       // independent chains of square root and division that overlap in the core, and all that an open
-      // pair costs), then the touching pairs of the block. The same operations per pair as below.
+      // pair costs), then the touching pairs of the block. The same operations per pair as below. Every
+      // pair in full here, not SkipOpen: its branch, taken by a third of the pairs at random, cost this
+      // loop more than the square roots and divisions it saves (the pair pass about 25 % slower on the
+      // 100k bed, 1 and 2 threads).
       const std::size_t np = l.pair_count;
       parallel_for_balanced(backend_, pair_balance_, (np + block - 1) / block, TMS_LAMBDA(std::size_t b) {
         const std::size_t k0 = b * block, m = np - k0 < block ? np - k0 : block;
