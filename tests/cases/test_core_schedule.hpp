@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -212,6 +213,70 @@ TEST_CASE_TEMPLATE("Schedule: the fused pass gives exactly opposite pair forces"
     CHECK(f[0].z == -f[1].z);
   }
   CHECK(touching > 10);
+}
+
+TEST_CASE("Schedule: the open-pair prefilter skips only pairs that cannot touch, and changes no bit of the others") {
+  // evaluate_pair's pair_overlap<SkipOpen = true> leaves out the square root and the division where
+  // |d|^2 > (R_i + R_j)^2 (1 + 1e-12). Pairs placed a few ulps either side of touching, and either side
+  // of the skip threshold, with random radii and directions: every pair the full computation finds
+  // touching must come out with the same bits, and the skip must act beyond its threshold.
+  using Sim = tms::Simulation<tms::OpenMP, tms::HertzMindlin, tms::NoHeat, tms::Leapfrog, tms::VerletSearch,
+                              tms::FusedSchedule>;
+  const double R = 1e-7;
+  std::mt19937_64 rng(2026);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.5 * R, 1.5 * R);
+  tms::ParticleSet ps;
+  std::vector<double> gap;  // the pair's intended relative gap dist / (R_i + R_j) - 1
+  for (int m = -40; m <= 40; ++m)
+    for (double base : {0.0, 5e-13, 2e-12}) {  // at contact, at the threshold (d^2: 1e-12), beyond it
+      for (int rep = 0; rep < 8; ++rep) {
+        const double ri = radius(rng), rj = radius(rng);
+        tms::Vec3 n{u(rng), u(rng), u(rng)};
+        n = (1.0 / tms::norm(n)) * n;
+        const std::size_t c = ps.size() / 2;  // the pairs on a grid 6 R apart, near the origin so that the
+        const tms::Vec3 a{6.0 * R * double(c % 16), 6.0 * R * double(c / 16 % 16), 6.0 * R * double(c / 256)};
+        // positions' rounding (~1e-15 of the distance) stays far below the skip margin
+        const double g = base + m * 0x1p-52;
+        ps.add(a, ri);
+        ps.add(a + (ri + rj) * (1.0 + g) * n, rj);
+        gap.push_back(g);
+      }
+    }
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 1e-9;
+  Sim sim(tms::OpenMP{}, ps, tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5), {}, cfg);
+  const auto v = sim.arrays().view();
+  int touching = 0, open_full = 0, skipped = 0, skipped_far = 0, far = 0;
+  for (std::size_t k = 0; k < gap.size(); ++k) {
+    const int i = static_cast<int>(2 * k), j = i + 1;
+    tms::ContactGeometry full, fast;
+    Sim::pair_overlap(v, i, j, full);
+    Sim::pair_overlap</*SkipOpen=*/true>(v, i, j, fast);
+    if (full.overlap > 0) {
+      ++touching;
+      CHECK(fast.overlap == full.overlap);
+      CHECK(fast.distance == full.distance);
+      CHECK(fast.normal.x == full.normal.x);
+      CHECK(fast.normal.y == full.normal.y);
+      CHECK(fast.normal.z == full.normal.z);
+    } else {
+      ++open_full;
+      CHECK_FALSE(fast.overlap > 0);
+    }
+    if (fast.overlap == -HUGE_VAL) ++skipped;
+    if (gap[k] > 1.1e-12) {  // beyond the threshold by far more than the positions' rounding
+      ++far;
+      if (fast.overlap == -HUGE_VAL) ++skipped_far;
+    }
+  }
+  MESSAGE("prefilter: " << touching << " touching, " << open_full << " open, " << skipped << " skipped");
+  CHECK(touching > 100);      // the pairs at contact straddle it
+  CHECK(open_full > touching);
+  CHECK(skipped > 0);
+  CHECK(far > 0);
+  CHECK(skipped_far == far);  // the skip acts beyond its threshold
+  CHECK(skipped < open_full); // and not on every open pair: those just apart take the full path
 }
 
 TEST_CASE("Schedule: each backend names its default schedule") {
