@@ -1,29 +1,91 @@
-// tms/concepts.hpp: what each policy of a Simulation must provide. Simulation<...> checks its
-// arguments against these and rejects a bad policy with one sentence (see the static_asserts in
-// tms/core/simulation.hpp). Each concept is testable alone: static_assert(!ContactLaw<Broken>).
+// tms/concepts.hpp: what a backend, a contact law and a heat mechanism must provide. Simulation<...>
+// checks its policies against these (and against the concepts beside the other policies: HeatModel in
+// tms/thermal/heat_model.hpp, Integrator in tms/core/integrator.hpp, NeighborSearch in
+// tms/neighbor/search.hpp, StepSchedule in tms/schedule/schedule.hpp, ParticleStorage in
+// tms/core/storage.hpp, MaterialsPolicy in tms/core/materials.hpp) and rejects a bad policy with one
+// sentence. Each concept is testable alone: static_assert(!ContactLaw<Broken>).
 #pragma once
 
 #include <concepts>
 #include <cstddef>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "tms/config.hpp"
 #include "tms/contact/geometry.hpp"
+#include "tms/core/execution.hpp"
 
 namespace tms {
+
+// ---- backends ------------------------------------------------------------------------------
+// A backend is a tag type with an instance (ArborX/Thrust style) that every algorithm takes first. It
+// names its storage (`template <class T> using vector`, with resize, size, swap and capacity) and
+// provides, as free functions in namespace tms found by argument-dependent lookup:
+//   parallel_for(b, n, f)                 f(i) for i in [0, n), any order, no two i at once on one datum
+//   reduce_sum(b, n, f) -> double         the sum of f(i), the same bits on every call for one n
+//                                         (a NaN or an infinity in any f(i) gives what IEEE addition gives)
+//   reduce_max(b, n, f), reduce_min(...)  the largest / smallest f(i), exact; NaN if any f(i) is NaN;
+//                                         -inf / +inf for n = 0
+//   exclusive_scan(b, in, out) -> T       out[i] = sum of in[k < i] (out may be in); returns the total
+//   stable_sort_by_key(b, keys, values)   sorts both by key, equal keys in their old order
+//   to_host(b, v) -> std::vector<T>, from_host(b, host, v)
+//   raw(v) -> T*                          through a raw_access<vector> specialisation (tms/core/execution.hpp)
+//   fence(b)                              every kernel launched so far has finished
+// and may overload the loops of tms/core/execution.hpp (launch shapes, lanes, balanced and staged
+// loops), which otherwise fall back on parallel_for. tests/cases/test_core_backend.hpp checks each
+// backend against this contract, the NaN cases included.
+namespace detail {
+struct ProbeIndexFunction {
+  TMS_HD void operator()(std::size_t) const {}
+};
+struct ProbeValueFunction {
+  TMS_HD double operator()(std::size_t) const { return 0.0; }
+};
+}  // namespace detail
+
+template <class B>
+concept Backend = std::copy_constructible<B> &&
+    requires {
+      typename B::template vector<double>;
+      typename B::template vector<int>;
+      { B::name } -> std::convertible_to<const char*>;
+    } &&
+    requires(const B& b, std::size_t n, typename B::template vector<int>& ints,
+             typename B::template vector<long long>& keys, const std::vector<int>& host) {
+      parallel_for(b, n, detail::ProbeIndexFunction{});
+      { reduce_sum(b, n, detail::ProbeValueFunction{}) } -> std::same_as<double>;
+      { reduce_max(b, n, detail::ProbeValueFunction{}) } -> std::same_as<double>;
+      { reduce_min(b, n, detail::ProbeValueFunction{}) } -> std::same_as<double>;
+      { exclusive_scan(b, ints, ints) } -> std::same_as<int>;
+      stable_sort_by_key(b, keys, ints);
+      { to_host(b, ints) } -> std::same_as<std::vector<int>>;
+      from_host(b, host, ints);
+      { raw(ints) } -> std::same_as<int*>;
+      fence(b);
+      ints.resize(n);
+      ints.swap(ints);
+      { ints.size() } -> std::convertible_to<std::size_t>;
+      { ints.capacity() } -> std::convertible_to<std::size_t>;
+    };
 
 // ---- contact laws --------------------------------------------------------------------------
 // A contact law is a struct with a nested aggregate Params (SI constants, precomputed on the host), a
 // nested trivially copyable State (per-contact history that survives neighbour-list rebuilds), and
 //   static ContactForce eval(const Params&, const ContactGeometry&, State&);   // per step
 //   static State initial_state(const Params&, const ContactGeometry&, bool at_start);
-// where at_start is true for contacts present when the simulation starts (the green body).
+// where at_start is true for contacts present when the simulation starts (the green body). eval may
+// return a type derived from ContactForce (ContactForceCouple: a torque of its own besides the
+// tangential force's). Optional members:
+//   static constexpr bool implicit_damping = true;        the integrator solves the returned damping
+//   static double interaction_range(const Params&);       the law acts across a gap up to this [m]
+//   using pair_fields = tms::FieldList<F...>;             eval reads these particle fields through a
+//                                                         ContactGeometryWith<F...> (tms/contact/geometry.hpp)
 template <class L>
 concept ContactLaw = requires { typename L::Params; typename L::State; } &&
     std::is_trivially_copyable_v<typename L::State> && std::is_default_constructible_v<typename L::State> &&
-    requires(const typename L::Params& p, const ContactGeometry& g, typename L::State& s) {
-      { L::eval(p, g, s) } -> std::same_as<ContactForce>;
+    requires(const typename L::Params& p, const geometry_of_t<L>& g, typename L::State& s) {
+      { L::eval(p, g, s) } -> std::derived_from<ContactForce>;
       { L::initial_state(p, g, true) } -> std::same_as<typename L::State>;
     };
 
@@ -34,6 +96,24 @@ constexpr bool has_implicit_damping() {
   if constexpr (requires { L::implicit_damping; }) return L::implicit_damping;
   else return false;
 }
+
+// What a law's eval returns, and whether it carries a couple (ContactForceCouple).
+template <ContactLaw L>
+using contact_force_t = decltype(L::eval(std::declval<const typename L::Params&>(), std::declval<const geometry_of_t<L>&>(),
+                                         std::declval<typename L::State&>()));
+template <class F>
+inline constexpr bool has_couple_v = requires(const F& f) { { f.couple } -> std::convertible_to<Vec3>; };
+
+// ---- interaction ranges --------------------------------------------------------------------
+// By default a law or a pair heat mechanism acts on touching pairs only (overlap > 0). One that acts
+// across a gap (adhesion, gap conduction) declares the largest surface gap at which it acts:
+//   static double interaction_range(const Params&);   // [m], >= 0; distance - R_i - R_j up to this
+// The core then calls it for every pair whose overlap exceeds -range, and lists neighbours that far
+// apart (plus the skin). It must return nothing (zero force, zero heat) beyond its own range.
+template <class M>
+concept HasInteractionRange = requires { typename M::Params; } && requires(const typename M::Params& p) {
+  { M::interaction_range(p) } -> std::convertible_to<double>;
+};
 
 // ---- thermal mechanisms --------------------------------------------------------------------
 // What a surface (per-particle) mechanism sees of one particle.
@@ -46,14 +126,17 @@ struct SurfaceContext {
 
 // A pair mechanism (conduction): static double heat_into_i(const Params&, const ContactGeometry&)
 // returns the heat flow into i [W]; j receives the opposite, so the pair conserves heat exactly.
+// Optional: conductance(Params, ContactGeometry) [W/K] for the explicit stability bound, and
+// interaction_range(Params) for a mechanism that acts across a gap.
 template <class M>
 concept PairHeatMechanism = requires { typename M::Params; } &&
     requires(const typename M::Params& p, const ContactGeometry& g) {
       { M::heat_into_i(p, g) } -> std::convertible_to<double>;
     };
 
-// A particle mechanism (radiation, convection): static double heat(const Params&, const
-// SurfaceContext&) returns the heat flow into the particle [W].
+// A particle mechanism (radiation, convection, a volumetric source): static double heat(const Params&,
+// const SurfaceContext&) returns the heat flow into the particle [W]. Optional: conductance(Params,
+// SurfaceContext) [W/K], the linearised coupling to the environment, for the stability bound.
 template <class M>
 concept ParticleHeatMechanism = requires { typename M::Params; } &&
     requires(const typename M::Params& p, const SurfaceContext& c) {
@@ -63,7 +146,8 @@ concept ParticleHeatMechanism = requires { typename M::Params; } &&
 template <class M>
 concept ThermalMechanism = PairHeatMechanism<M> || ParticleHeatMechanism<M>;
 
-// Material properties: specific heat c_p(T) [J/(kg K)] and conductivity kappa(T) [W/(m K)], T in K.
+// Material properties: specific heat c_p(T) [J/(kg K)] and conductivity kappa(T) [W/(m K)], T in K,
+// for one material. tms::PerMaterial<P...> (tms/thermal/properties.hpp) gives each material its own.
 template <class P>
 concept MaterialProperties = requires { typename P::Params; } &&
     requires(const typename P::Params& p, double T) {
@@ -71,106 +155,13 @@ concept MaterialProperties = requires { typename P::Params; } &&
       { P::conductivity(p, T) } -> std::convertible_to<double>;
     };
 
-// ---- backends ------------------------------------------------------------------------------
-// A backend is a tag type with an instance (ArborX/Thrust style) that every algorithm takes first.
-// It names its storage (`template <class T> using vector`) and provides parallel_for, reductions,
-// scans and sorts as free functions found by argument-dependent lookup in namespace tms.
-template <class B>
-concept Backend = requires { typename B::template vector<double>; typename B::template vector<int>; } &&
-    requires { { B::name } -> std::convertible_to<const char*>; };
-
-// A kernel's launch shape, a compile-time hint for backends that launch thread blocks (CUDA: threads
-// per block, and the blocks per multiprocessor that __launch_bounds__ asks the register allocator to
-// make room for; 0 = no request). Host backends ignore it: parallel_for(b, n, f, shape) is
-// parallel_for(b, n, f) for every backend without its own overload.
-// LanesPerItem: how many threads of a warp share one item of parallel_for_lanes (1, 2, 4, 8, 16 or 32).
-template <unsigned ThreadsPerBlock = 256, unsigned MinBlocksPerSM = 0, unsigned LanesPerItem = 1>
-struct LaunchShape {
-  static_assert(ThreadsPerBlock > 0 && ThreadsPerBlock % 32 == 0 && ThreadsPerBlock <= 1024,
-                "LaunchShape: threads per block must be a multiple of 32 in [32, 1024]");
-  static_assert(LanesPerItem > 0 && LanesPerItem <= 32 && (LanesPerItem & (LanesPerItem - 1)) == 0,
-                "LaunchShape: lanes per item must be a power of two up to 32");
-  static constexpr unsigned threads_per_block = ThreadsPerBlock;
-  static constexpr unsigned min_blocks_per_sm = MinBlocksPerSM;
-  static constexpr unsigned lanes_per_item = LanesPerItem;
-};
-
-template <class B, class F, unsigned T, unsigned M, unsigned L>
-void parallel_for(const B& backend, std::size_t n, F f, LaunchShape<T, M, L>) {
-  parallel_for(backend, n, f);
-}
-
-// The split of a loop among host threads, kept between calls of parallel_for_balanced (one per loop).
-struct LoopBalance {
-  std::vector<std::size_t> bounds;  // part t is [bounds[t], bounds[t + 1])
-  std::vector<double> seconds;      // each part's time in the last call [s]
-};
-
-// parallel_for for a loop whose cost per index varies along the range (a temperature gradient puts the
-// sintering contacts at one end of a bed sorted by height). Backends that give each thread one
-// contiguous part (OpenMP) move the parts' bounds from call to call toward equal measured time per part;
-// the others run parallel_for. Which thread runs an index never changes a result (the indices are
-// independent), so this changes the schedule only.
-// items_per_index: how many elementary items one index stands for (a block of pairs), so that a backend
-// can tell a loop worth its threads from a short one.
-template <class B, class F, unsigned T, unsigned M, unsigned L>
-void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, LaunchShape<T, M, L> shape,
-                           std::size_t items_per_index = 1) {
-  (void)items_per_index;
-  parallel_for(backend, n, f, shape);
-}
-
-// How many listed pairs the gather schedule's pair pass takes at a time: 1 (GPU backends: a thread per
-// pair), more on host backends (OpenMP specialises it), which compute a block's overlaps first.
-template <class B>
-struct pair_block {
-  static constexpr std::size_t value = 1;
-};
-template <class B>
-inline constexpr std::size_t pair_block_v = pair_block<B>::value;
-
-// The lanes that share one item of parallel_for_lanes: lanes.rank() in [0, Lanes::size), and
-// lanes.broadcast(x, r), lane r's x in every lane of the item (every lane of the item must call it).
-// One lane: the host backends' case.
-struct SingleLane {
-  static constexpr unsigned size = 1;
-  TMS_HD TMS_INLINE unsigned rank() const { return 0; }
-  template <class T>
-  TMS_HD TMS_INLINE T broadcast(T x, unsigned) const { return x; }
-};
-
-// The lanes type a backend hands to parallel_for_lanes for a LaunchShape (SingleLane unless the backend
-// specialises lanes_of: CUDA's WarpLanes). Kernels name it, because nvcc's device lambdas cannot be generic.
-template <class B, unsigned LanesPerItem>
-struct lanes_of {
-  using type = SingleLane;
-};
-template <class B, class Shape>
-using lanes_t = typename lanes_of<B, Shape::lanes_per_item>::type;
-
-// f(i, lanes) for i in [0, n), each item run by LaunchShape::lanes_per_item threads together where
-// the backend has lanes (CUDA), by one thread with SingleLane elsewhere.
-template <class B, class F, unsigned T, unsigned M, unsigned L>
-void parallel_for_lanes(const B& backend, std::size_t n, F f, LaunchShape<T, M, L>) {
-  parallel_for(backend, n, [f](std::size_t i) { f(i, SingleLane{}); });
-}
-
-// The raw pointer of a std::vector (the OpenMP backend's storage). Declared here, before every library
-// template that calls raw(), because argument-dependent lookup for std::vector searches namespace std only:
-// a backend header included after the library headers could not supply it.
-template <class T>
-T* raw(std::vector<T>& v) { return v.data(); }
-template <class T>
-const T* raw(const std::vector<T>& v) { return v.data(); }
-
-// Bytes a backend vector holds allocated (its capacity), for memory reports.
-template <class V>
-std::size_t allocated_bytes(const V& v) {
-  return static_cast<std::size_t>(v.capacity()) * sizeof(typename V::value_type);
-}
-template <class V, class... Vs>
-std::size_t allocated_bytes(const V& v, const Vs&... vs) {
-  return allocated_bytes(v) + allocated_bytes(vs...);
-}
+// Properties that differ by material: heat_capacity(p, material, T), conductivity(p, material, T) and
+// the number of materials they describe.
+template <class P>
+concept PerMaterialProperties = requires { typename P::Params; { P::materials } -> std::convertible_to<int>; } &&
+    requires(const typename P::Params& p, int material, double T) {
+      { P::heat_capacity(p, material, T) } -> std::convertible_to<double>;
+      { P::conductivity(p, material, T) } -> std::convertible_to<double>;
+    };
 
 }  // namespace tms

@@ -216,7 +216,7 @@ TEST_CASE_TEMPLATE("Schedule: the fused pass gives exactly opposite pair forces"
 }
 
 TEST_CASE("Schedule: the open-pair prefilter skips only pairs that cannot touch, and changes no bit of the others") {
-  // evaluate_pair's pair_overlap<SkipOpen = true> leaves out the square root and the division where
+  // StepPhysics::evaluate_pair's pair_overlap<SkipOpen = true> leaves out the square root and the division where
   // |d|^2 > (R_i + R_j)^2 (1 + 1e-12). Pairs placed a few ulps either side of touching, and either side
   // of the skip threshold, with random radii and directions: every pair the full computation finds
   // touching must come out with the same bits, and the skip must act beyond its threshold.
@@ -251,8 +251,8 @@ TEST_CASE("Schedule: the open-pair prefilter skips only pairs that cannot touch,
   for (std::size_t k = 0; k < gap.size(); ++k) {
     const int i = static_cast<int>(2 * k), j = i + 1;
     tms::ContactGeometry full, fast;
-    Sim::pair_overlap(v, i, j, full);
-    Sim::pair_overlap</*SkipOpen=*/true>(v, i, j, fast);
+    Sim::physics_type::pair_overlap(v, i, j, full);
+    Sim::physics_type::pair_overlap</*SkipOpen=*/true>(v, i, j, fast);
     if (full.overlap > 0) {
       ++touching;
       CHECK(fast.overlap == full.overlap);
@@ -281,8 +281,8 @@ TEST_CASE("Schedule: the open-pair prefilter skips only pairs that cannot touch,
 
 TEST_CASE("Schedule: each backend names its default schedule") {
   static_assert(std::same_as<tms::default_schedule_t<tms::OpenMP>, tms::GatherSchedule>);
-  static_assert(tms::PairSchedule<tms::FusedSchedule> && tms::PairSchedule<tms::GatherSchedule>);
-  static_assert(!tms::PairSchedule<int>);
+  static_assert(tms::StepSchedule<tms::FusedSchedule> && tms::StepSchedule<tms::GatherSchedule>);
+  static_assert(!tms::StepSchedule<int>);
   using HostSim = tms::Simulation<tms::OpenMP, tms::HertzMindlin>;
   CHECK(std::string(HostSim::schedule_type::name) == "gather");
 }

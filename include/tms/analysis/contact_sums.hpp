@@ -21,7 +21,8 @@
 namespace tms {
 
 namespace detail {
-TMS_HD TMS_INLINE double listed_overlap(const ConstParticleView& q, int i, int j) {
+template <class View>
+TMS_HD TMS_INLINE double listed_overlap(const View& q, int i, int j) {
   return q.radius[i] + q.radius[j] - norm(q.position[j] - q.position[i]);
 }
 }  // namespace detail
@@ -52,7 +53,7 @@ template <class Sim>
 ContactSums contact_sums(const Sim& sim) {
   using State = typename Sim::state_type;
   const auto& b = sim.backend();
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const PairListView l = sim.neighbor_list().view();
   const State* st = raw(sim.contact_states());
   const unsigned char* act = raw(sim.contact_active());
@@ -79,7 +80,7 @@ ContactSums contact_sums(const Sim& sim) {
     for (int r = 0; r < 3; ++r) {
       const Regime which = regimes[r];
       *counts[r] = static_cast<std::size_t>(reduce_sum(b, np, TMS_LAMBDA(std::size_t k) {
-        return act[k] && st[k].regime == which ? 1.0 : 0.0;
+        return Sim::contact_live(act[k]) && st[k].regime == which ? 1.0 : 0.0;
       }));
     }
   }
@@ -92,7 +93,7 @@ ContactSums contact_sums(const Sim& sim) {
 // local_solid_fraction counts them.
 template <class Sim>
 double probe_lens_volume(const Sim& sim, const Vec3& centre, double radius) {
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const PairListView l = sim.neighbor_list().view();
   const Vec3 c = centre;
   const double rp = radius;

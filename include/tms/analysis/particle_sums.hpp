@@ -89,7 +89,7 @@ template <ObservedSimulation Sim>
 SampleDimensions sample_dimensions(const Sim& sim, double slab_fraction = 0.1) {
   using B = typename Sim::backend_type;
   const B& b = sim.backend();
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const std::size_t n = p.size;
   if (n == 0) throw std::invalid_argument("sample_dimensions: no particles");
   const double cx = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].x; }) / static_cast<double>(n);
@@ -121,7 +121,7 @@ SampleDimensions sample_dimensions(const Sim& sim, double slab_fraction = 0.1) {
 // The volume of the particles' parts inside the probe sphere (centre, radius), lenses counted twice [m^3].
 template <ObservedSimulation Sim>
 double probe_sphere_volume(const Sim& sim, const Vec3& centre, double radius) {
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const Vec3 c = centre;
   const double rp = radius;
   return reduce_sum(sim.backend(), p.size, TMS_LAMBDA(std::size_t i) {
@@ -134,7 +134,7 @@ double probe_sphere_volume(const Sim& sim, const Vec3& centre, double radius) {
 template <ObservedSimulation Sim>
 double probe_average_temperature(const Sim& sim, const Vec3& centre, double radius) {
   const auto& b = sim.backend();
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const Vec3 c = centre;
   const double rp = radius;
   const double w = probe_sphere_volume(sim, centre, radius);
@@ -161,7 +161,7 @@ struct TemperatureSums {
 template <ObservedSimulation Sim>
 TemperatureSums temperature_sums(const Sim& sim) {
   const auto& b = sim.backend();
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const std::size_t n = p.size;
   if (n == 0) throw std::invalid_argument("temperature_sums: no particles");
   const double ws = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.radius[i] * p.radius[i] * p.radius[i]; });
@@ -182,7 +182,7 @@ TemperatureSums temperature_sums(const Sim& sim) {
 // the point is inside a particle); exact.
 template <ObservedSimulation Sim>
 double nearest_surface_distance(const Sim& sim, const Vec3& point) {
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const Vec3 c = point;
   return reduce_min(sim.backend(), p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c) - p.radius[i]; });
 }
@@ -193,7 +193,7 @@ double nearest_surface_distance(const Sim& sim, const Vec3& point) {
 template <ObservedSimulation Sim>
 double nearest_particle_temperature(const Sim& sim, const Vec3& point) {
   const auto& b = sim.backend();
-  const ConstParticleView p = sim.arrays().view();
+  const auto p = sim.arrays().view();
   const Vec3 c = point;
   const double dmin = reduce_min(b, p.size, TMS_LAMBDA(std::size_t i) { return norm(p.position[i] - c); });
   const double near = dmin + 8.0 * std::numeric_limits<double>::epsilon() * dmin;

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "tms/config.hpp"
+#include "tms/core/detail/param_pack.hpp"
 #include "tms/core/vec3.hpp"
 
 namespace tms {
@@ -24,6 +25,7 @@ struct ContactGeometry {
   double effective_mass = 0;    // m* from the mechanical masses [kg] (A.8)
   Vec3 relative_velocity;       // v_j - v_i, translational [m/s]
   Vec3 contact_velocity;        // v_j - v_i + w_j x (-a_j n) - w_i x (a_i n), a = R - delta/2 [m/s]
+  Vec3 angular_velocity_i, angular_velocity_j;  // w_i, w_j [rad/s] (rolling and twisting laws)
   double temperature_i = 0, temperature_j = 0;  // [K]
   double conductivity_i = 0, conductivity_j = 0;  // kappa(T_i), kappa(T_j) [W/(m K)]
   double dt = 0;                // time step [s]
@@ -43,6 +45,50 @@ struct ContactGeometry {
   TMS_HD TMS_INLINE Vec3 tangential_part(const Vec3& v) const { return v - dot(v, normal) * normal; }
 };
 
+// The geometry of a law that reads per-particle fields of its own (user fields, tms/core/fields.hpp):
+// the law declares `using pair_fields = tms::FieldList<GrainSize>;` and its eval takes a
+// ContactGeometryWith<GrainSize>, whose field_i<GrainSize>() and field_j<GrainSize>() are the two
+// particles' values (loaded only for such laws).
+template <class F>
+struct PairFieldValues {
+  typename F::value_type i{}, j{};
+};
+template <class... F>
+struct ContactGeometryWith : ContactGeometry {
+  detail::ParamPack<PairFieldValues<F>...> fields{};
+  template <class X>
+  TMS_HD TMS_INLINE const typename X::value_type& field_i() const {
+    return detail::pack_get<detail::index_of<X, F...>()>(fields).i;
+  }
+  template <class X>
+  TMS_HD TMS_INLINE const typename X::value_type& field_j() const {
+    return detail::pack_get<detail::index_of<X, F...>()>(fields).j;
+  }
+  template <class X>
+  TMS_HD TMS_INLINE PairFieldValues<X>& values() {
+    return detail::pack_get<detail::index_of<X, F...>()>(fields);
+  }
+};
+
+// The geometry type a law's eval takes: ContactGeometryWith<its pair_fields...>, or ContactGeometry.
+template <class List>
+struct geometry_with_fields;
+template <template <class...> class List, class... F>
+struct geometry_with_fields<List<F...>> {
+  using type = ContactGeometryWith<F...>;
+};
+template <class L>
+struct geometry_of {
+  using type = ContactGeometry;
+};
+template <class L>
+  requires requires { typename L::pair_fields; }
+struct geometry_of<L> {
+  using type = typename geometry_with_fields<typename L::pair_fields>::type;
+};
+template <class L>
+using geometry_of_t = typename geometry_of<L>::type;
+
 // What a contact law returns for one pair.
 //  * force: total explicit force on j [N]; i receives -force.
 //  * tangential: the part of `force` that acts at the contact point and so exerts torques
@@ -57,6 +103,15 @@ struct ContactForce {
   Vec3 tangential;
   double normal_damping = 0;
   double tangential_damping = 0;
+};
+
+// What a law returns that also exerts a couple of its own (rolling or twisting resistance):
+//  * couple: torque on j [N m]; i receives the opposite. A pure couple, so the pair's angular
+//    momentum is conserved whatever it is. It adds to the torques of `tangential`.
+// A law whose eval returns this type gets its couple applied; the core carries no couple for the
+// others (no cost where no law has one).
+struct ContactForceCouple : ContactForce {
+  Vec3 couple;
 };
 
 // Effective (mixed) material constants, computed on the host.

@@ -117,4 +117,19 @@ struct HertzMindlin {
   }
 };
 
+// Host-side check of parameters made by hand (make() checks its inputs); throws std::invalid_argument.
+inline void validate(const HertzMindlin::Params& p) {
+  auto check = [](bool ok, const char* name, double v, const char* range) {
+    if (!ok)
+      throw std::invalid_argument(std::string("tms::HertzMindlin::Params::") + name + " = " + std::to_string(v) +
+                                  " is out of range; allowed: " + range);
+  };
+  check(p.effective_youngs_modulus > 0 && std::isfinite(p.effective_youngs_modulus), "effective_youngs_modulus",
+        p.effective_youngs_modulus, "finite and > 0 Pa");
+  check(p.effective_shear_modulus > 0 && std::isfinite(p.effective_shear_modulus), "effective_shear_modulus",
+        p.effective_shear_modulus, "finite and > 0 Pa");
+  check(p.damping_factor >= 0 && std::isfinite(p.damping_factor), "damping_factor", p.damping_factor, "finite and >= 0");
+  check(std::isfinite(p.friction), "friction", p.friction, "finite; < 0 for no Coulomb limit");
+}
+
 }  // namespace tms

@@ -110,15 +110,19 @@ struct TmsContact {
     else s = Elastic::initial_state(p.elastic, g, true);
   }
 
-  static TMS_HD TMS_INLINE ContactForce eval(const Params& p, const ContactGeometry& g, State& s) {
+  // What eval returns: the elastic law's type (ContactForceCouple if the elastic law has a couple).
+  using force_type = contact_force_t<Elastic>;
+
+  static TMS_HD TMS_INLINE force_type eval(const Params& p, const ContactGeometry& g, State& s) {
     const double onset = Repulsion::onset_overlap(p.repulsion, g);
     const Regime regime = Selector::select(p.selector, g, onset);
     const bool touching = g.overlap > 0.0;
     s.regime = touching ? regime : Regime::none;
     if (regime == Regime::elastic) return Elastic::eval(p.elastic, g, s.elastic);
-    if (!touching || regime == Regime::none) return ContactForce{};  // hot and apart: nothing acts
-    relax(p, g, s.elastic);                                           // delta_pl := delta, spring reset
-    ContactForce f = Sintering::eval(p.sintering, g);
+    if (!touching || regime == Regime::none) return force_type{};  // hot and apart: nothing acts
+    relax(p, g, s.elastic);                                         // delta_pl := delta, spring reset
+    force_type f{};
+    static_cast<ContactForce&>(f) = Sintering::eval(p.sintering, g);
     if (regime == Regime::sintering_repulsion) detail::accumulate(f, Repulsion::eval(p.repulsion, g));
     return f;
   }
@@ -129,6 +133,7 @@ static_assert(has_implicit_damping<TmsContact<>>(), "TmsContact returns implicit
 
 // Host-side check of the default composition's parameters (throws std::invalid_argument).
 inline void validate(const TmsContact<>::Params& p) {
+  validate(p.elastic);
   validate(p.sintering);
   validate(p.repulsion);
   validate(p.selector);

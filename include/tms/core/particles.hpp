@@ -4,6 +4,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "tms/core/vec3.hpp"
@@ -17,9 +19,18 @@ inline constexpr unsigned defect = 1u << 1;  // borders an artificial pore (for 
 inline constexpr unsigned fixed = 1u << 2;   // does not move (walls, probes); still exchanges heat
 }  // namespace flag
 
-// Host-side particles, structure of arrays, SI units. Velocities, angular velocities, temperatures,
-// materials and flags may be left empty: `complete()` fills them with defaults (at rest, 298.15 K,
-// material 0, no flags).
+// The values of one user field (tms/core/fields.hpp) for every particle, on the host: `components`
+// doubles per particle (3 for a vector), particle by particle.
+struct FieldValues {
+  std::string name;
+  unsigned components = 1;
+  std::vector<double> values;
+};
+
+// Host-side particles, structure of arrays, SI units: the core state fields (tms/core/fields.hpp,
+// CoreStateFields) as members, user fields by name in `fields`. Velocities, angular velocities,
+// temperatures, materials and flags may be left empty: `complete()` fills them with defaults (at rest,
+// 298.15 K, material 0, no flags). A user field left out takes its tag's default when uploaded.
 struct ParticleSet {
   std::vector<Vec3> position;          // [m]
   std::vector<double> radius;          // [m]
@@ -28,8 +39,23 @@ struct ParticleSet {
   std::vector<double> temperature;     // [K]
   std::vector<int> material;           // index into the material table (0 for one material)
   std::vector<unsigned> flags;         // tms::flag bits
+  std::vector<FieldValues> fields;     // user fields (empty unless the storage policy names some)
 
   std::size_t size() const { return position.size(); }
+
+  // The user field `name`, or nullptr.
+  const FieldValues* find_field(std::string_view name) const {
+    for (const auto& f : fields)
+      if (f.name == name) return &f;
+    return nullptr;
+  }
+  // The values of user field `name` (made, zero-filled for every particle, if absent).
+  std::vector<double>& field(std::string_view name, unsigned components = 1) {
+    for (auto& f : fields)
+      if (f.name == name) return f.values;
+    fields.push_back({std::string(name), components, std::vector<double>(size() * components, 0.0)});
+    return fields.back().values;
+  }
 
   void add(const Vec3& x, double r, const Vec3& v = {}, const Vec3& w = {}, double T = 298.15,
            unsigned f = 0, int mat = 0) {

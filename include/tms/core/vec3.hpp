@@ -42,6 +42,17 @@ TMS_HD TMS_INLINE constexpr Vec3 cross(const Vec3& a, const Vec3& b) {
 TMS_HD TMS_INLINE constexpr double norm2(const Vec3& a) { return dot(a, a); }
 TMS_HD TMS_INLINE double norm(const Vec3& a) { return std::sqrt(norm2(a)); }
 
+// A 3-vector in single precision: storage only (a field kept in float where the physics allows it,
+// tms/core/storage.hpp); arithmetic is done on Vec3.
+struct Vec3f {
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  TMS_HD TMS_INLINE constexpr Vec3f() = default;
+  TMS_HD TMS_INLINE constexpr Vec3f(float a, float b, float c) : x(a), y(b), z(c) {}
+  TMS_HD TMS_INLINE constexpr explicit Vec3f(const Vec3& v)
+      : x(static_cast<float>(v.x)), y(static_cast<float>(v.y)), z(static_cast<float>(v.z)) {}
+  TMS_HD TMS_INLINE constexpr explicit operator Vec3() const { return {x, y, z}; }
+};
+
 // Symmetric 3x3 matrix (xx, yy, zz, xy, xz, yz): the per-particle implicit damping tensor.
 struct Sym3 {
   double xx = 0, yy = 0, zz = 0, xy = 0, xz = 0, yz = 0;

@@ -18,8 +18,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "tms/core/checkpoint.hpp"
 #include "tms/core/particles.hpp"
-#include "tms/core/simulation.hpp"
 #include "tms/io/atomic_file.hpp"
 
 namespace tms {

@@ -31,12 +31,12 @@ struct PairListView {
 };
 
 namespace detail {
-// The partners j > i of particle i within R_i + R_j + skin, found through the cell grid.
+// The partners j > i of particle i within R_i + R_j + reach + skin, found through the cell grid.
 struct HalfPartners {
   CellGridView grid;
   const Vec3* position;
   const double* radius;
-  double skin;
+  double reach, skin;
 
   template <class F>
   TMS_HD TMS_INLINE void operator()(int i, F&& f) const {
@@ -44,7 +44,7 @@ struct HalfPartners {
     const double ri = radius[i];
     grid.for_each_near(xi, [&](int j) {
       if (j <= i) return;
-      const double cut = ri + radius[j] + skin;
+      const double cut = ri + radius[j] + reach + skin;
       if (norm2(position[j] - xi) < cut * cut) f(j);
     });
   }
@@ -61,19 +61,23 @@ class VerletList {
     double skin = 0;  // [m]; pairs closer than R_i + R_j + skin are listed
   };
 
-  // Builds the list for n particles. Keeps the previous rows so that match_previous can map pairs.
-  void build(const B& backend, const Vec3* position, const double* radius, std::size_t n, double skin) {
+  // Builds the list for n particles: the pairs closer than R_i + R_j + reach + skin (reach: how far
+  // across a gap the physics acts, 0 for touching pairs only). Keeps the previous rows so that
+  // match_previous can map pairs. Rebuild when a particle has moved half the skin (needs_rebuild).
+  void build(const B& backend, const Vec3* position, const double* radius, std::size_t n, double skin, double reach = 0.0) {
     if (!(skin >= 0.0) || !std::isfinite(skin))
       throw std::invalid_argument("tms::VerletList: skin must be finite and >= 0, got " + std::to_string(skin));
+    if (!(reach >= 0.0) || !std::isfinite(reach))
+      throw std::invalid_argument("tms::VerletList: reach must be finite and >= 0, got " + std::to_string(reach));
     const double rmax = n ? reduce_max(backend, n, TMS_LAMBDA(std::size_t i) { return radius[i]; }) : 0.0;
-    grid_.build(backend, position, n, 2.0 * rmax + skin);
+    grid_.build(backend, position, n, 2.0 * rmax + reach + skin);
 
     previous_offsets_.swap(offsets_);
     previous_second_.swap(second_);
     offsets_.resize(n + 1);
     counts_.resize(n + 1);
     int* count = raw(counts_);
-    const detail::HalfPartners partners{grid_.view(), position, radius, skin};
+    const detail::HalfPartners partners{grid_.view(), position, radius, reach, skin};
     parallel_for(backend, n, TMS_LAMBDA(std::size_t ii) {
       int c = 0;
       partners(static_cast<int>(ii), [&](int) { ++c; });
@@ -127,6 +131,7 @@ class VerletList {
     Vec3* ref = raw(reference_position_);
     parallel_for(backend, n, TMS_LAMBDA(std::size_t i) { ref[i] = position[i]; });
     skin_ = skin;
+    reach_ = reach;
     ++builds_;
   }
 
@@ -170,6 +175,7 @@ class VerletList {
   std::size_t pair_count() const { return pair_count_; }
   std::size_t build_count() const { return builds_; }
   double skin() const { return skin_; }
+  double reach() const { return reach_; }
   const vec<int>& first() const { return first_; }
   const vec<int>& second() const { return second_; }
   const vec<int>& offsets() const { return offsets_; }
@@ -185,7 +191,7 @@ class VerletList {
   vec<int> previous_offsets_, previous_second_;
   vec<Vec3> reference_position_;
   std::size_t pair_count_ = 0, builds_ = 0;
-  double skin_ = 0;
+  double skin_ = 0, reach_ = 0;
 };
 
 }  // namespace tms

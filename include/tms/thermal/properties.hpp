@@ -7,6 +7,7 @@
 
 #include "tms/concepts.hpp"
 #include "tms/config.hpp"
+#include "tms/core/detail/param_pack.hpp"
 
 namespace tms {
 
@@ -40,7 +41,44 @@ struct ConstantProperties {
   static TMS_HD TMS_INLINE double conductivity(const Params& p, double) { return p.conductivity; }
 };
 
+// Each material its own properties (a mixture of powders): material m uses the m-th policy. The
+// particle's material id selects them (ParticleSet::material); ids beyond the list are refused when
+// the Simulation is made. Example: tms::PerMaterial<tms::AluminaProperties, tms::ConstantProperties>,
+// with heat.properties.material<1>().heat_capacity = 450.
+template <MaterialProperties... P>
+struct PerMaterial {
+  static_assert(sizeof...(P) >= 1, "tms::PerMaterial needs the properties of at least one material");
+  static constexpr int materials = static_cast<int>(sizeof...(P));
+  struct Params {
+    detail::ParamPack<typename P::Params...> each{};
+    template <int M>
+    auto& material() { return detail::pack_get<M>(each); }
+    template <int M>
+    const auto& material() const { return detail::pack_get<M>(each); }
+  };
+  static TMS_HD TMS_INLINE double heat_capacity(const Params& p, int material, double T) {
+    return heat_capacity_of<0, P...>(p, material, T);
+  }
+  static TMS_HD TMS_INLINE double conductivity(const Params& p, int material, double T) {
+    return conductivity_of<0, P...>(p, material, T);
+  }
+
+ private:
+  template <int I, class Q, class... Rest>
+  static TMS_HD TMS_INLINE double heat_capacity_of(const Params& p, int material, double T) {
+    if constexpr (sizeof...(Rest) == 0) return Q::heat_capacity(detail::pack_get<I>(p.each), T);
+    else return material == I ? Q::heat_capacity(detail::pack_get<I>(p.each), T) : heat_capacity_of<I + 1, Rest...>(p, material, T);
+  }
+  template <int I, class Q, class... Rest>
+  static TMS_HD TMS_INLINE double conductivity_of(const Params& p, int material, double T) {
+    if constexpr (sizeof...(Rest) == 0) return Q::conductivity(detail::pack_get<I>(p.each), T);
+    else return material == I ? Q::conductivity(detail::pack_get<I>(p.each), T) : conductivity_of<I + 1, Rest...>(p, material, T);
+  }
+};
+
 static_assert(MaterialProperties<AluminaProperties>, "AluminaProperties must satisfy tms::MaterialProperties");
 static_assert(MaterialProperties<ConstantProperties>, "ConstantProperties must satisfy tms::MaterialProperties");
+static_assert(PerMaterialProperties<PerMaterial<AluminaProperties, ConstantProperties>>,
+              "PerMaterial must satisfy tms::PerMaterialProperties");
 
 }  // namespace tms

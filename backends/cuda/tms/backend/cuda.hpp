@@ -27,7 +27,7 @@
 
 #include "tms/concepts.hpp"
 #include "tms/config.hpp"
-#include "tms/core/schedule.hpp"
+#include "tms/schedule/schedule.hpp"
 
 // Threads per particle in tms::Cuda's default (fused) schedule: 1, 2, 4, ... 32. A build-wide setting
 // (CMake: -DTMS_CUDA_FUSED_LANES=N, on every target that links tms::cuda): every translation unit of a
@@ -53,10 +53,12 @@ struct Cuda {
   using schedule = BasicFusedSchedule<LaunchShape<256, 2, TMS_CUDA_FUSED_LANES>>;
 };
 
-template <class T>
-T* raw(thrust::device_vector<T>& v) { return thrust::raw_pointer_cast(v.data()); }
-template <class T>
-const T* raw(const thrust::device_vector<T>& v) { return thrust::raw_pointer_cast(v.data()); }
+// raw(v) for device vectors (tms/core/execution.hpp).
+template <class T, class A>
+struct raw_access<thrust::device_vector<T, A>> {
+  static T* get(thrust::device_vector<T, A>& v) { return thrust::raw_pointer_cast(v.data()); }
+  static const T* get(const thrust::device_vector<T, A>& v) { return thrust::raw_pointer_cast(v.data()); }
+};
 
 template <class T>
 std::vector<T> to_host(const Cuda&, const thrust::device_vector<T>& v) {
@@ -171,8 +173,13 @@ struct NegatedAsDouble {
   F f;
   TMS_HD double operator()(std::size_t i) const { return -static_cast<double>(f(i)); }
 };
+// The larger of a and b, NaN if either is NaN (whatever the order the reduction pairs them in).
 struct MaxOp {
-  TMS_HD double operator()(double a, double b) const { return a < b ? b : a; }
+  TMS_HD double operator()(double a, double b) const {
+    if (a != a) return a;
+    if (b != b) return b;
+    return a < b ? b : a;
+  }
 };
 }  // namespace detail
 
@@ -188,9 +195,10 @@ double reduce_sum(const Cuda&, std::size_t n, F f) {
 #if defined(__CUDACC__) && THRUST_DEVICE_SYSTEM == THRUST_DEVICE_SYSTEM_CUDA
 namespace detail {
 // An order-preserving map of doubles onto 64-bit unsigned integers (negative values mirrored below the
-// positive ones, NaN above +inf), so that a maximum over doubles is an atomicMax over integers: exact,
-// and the same whatever order the updates land in.
+// positive ones, every NaN, whatever its sign bit, at the top), so that a maximum over doubles is an
+// atomicMax over integers: exact, the same whatever order the updates land in, and NaN if any is.
 __device__ inline unsigned long long ordered_bits(double x) {
+  if (x != x) return ~0ull;
   const unsigned long long b = static_cast<unsigned long long>(__double_as_longlong(x));
   return (b >> 63) ? ~b : (b | 0x8000000000000000ull);
 }

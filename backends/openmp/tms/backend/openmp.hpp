@@ -35,14 +35,7 @@ struct OpenMP {
   }
 };
 
-// The pair pass takes 32 pairs at a time (tms/concepts.hpp).
-template <>
-struct pair_block<OpenMP> {
-  static constexpr std::size_t value = 32;
-};
-
-// raw() for std::vector is in tms/concepts.hpp: the library's templates find it by ordinary lookup,
-// whichever header comes first (argument-dependent lookup would search only namespace std).
+// raw() for std::vector is in tms/core/execution.hpp (raw_access).
 
 template <class T>
 std::vector<T> to_host(const OpenMP&, const std::vector<T>& v) { return v; }
@@ -136,6 +129,22 @@ void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f
 #endif
 }
 
+// The staged loop (tms/core/execution.hpp) in blocks of 32 indices: every index's first stage of a block,
+// then its second stages. A host core overlaps the block's independent first stages (the pair pass's
+// square roots and divisions); `whole` is not used.
+template <class Whole, class Prepare, class Finish, unsigned T, unsigned M, unsigned L>
+void parallel_for_staged(const OpenMP& b, LoopBalance& bal, std::size_t n, Whole, Prepare prepare, Finish finish,
+                         LaunchShape<T, M, L> shape) {
+  constexpr std::size_t block = 32;
+  using Stage = decltype(prepare(std::size_t{0}));
+  parallel_for_balanced(b, bal, (n + block - 1) / block, [=](std::size_t blk) {
+    const std::size_t k0 = blk * block, m = n - k0 < block ? n - k0 : block;
+    Stage stage[block];
+    for (std::size_t q = 0; q < m; ++q) stage[q] = prepare(k0 + q);
+    for (std::size_t q = 0; q < m; ++q) finish(k0 + q, stage[q]);
+  }, shape, block);
+}
+
 // Sum of f(i): chunk sums in parallel, then the chunk sums in order: deterministic for any thread count.
 template <class F>
 double reduce_sum(const OpenMP& b, std::size_t n, F f) {
@@ -152,13 +161,19 @@ double reduce_sum(const OpenMP& b, std::size_t n, F f) {
   return s;
 }
 
+// The largest f(i), exact; NaN if any f(i) is NaN (std::max alone would drop it).
 template <class F>
 double reduce_max(const OpenMP& b, std::size_t n, F f) {
   double m = -std::numeric_limits<double>::infinity();
+  int nan = 0;
   const std::ptrdiff_t k = static_cast<std::ptrdiff_t>(n);
-#pragma omp parallel for schedule(static) reduction(max : m) num_threads(b.thread_count()) if (k > detail::parallel_threshold)
-  for (std::ptrdiff_t i = 0; i < k; ++i) m = std::max(m, static_cast<double>(f(static_cast<std::size_t>(i))));
-  return m;
+#pragma omp parallel for schedule(static) reduction(max : m) reduction(| : nan) num_threads(b.thread_count()) if (k > detail::parallel_threshold)
+  for (std::ptrdiff_t i = 0; i < k; ++i) {
+    const double v = static_cast<double>(f(static_cast<std::size_t>(i)));
+    if (v != v) nan = 1;
+    else m = std::max(m, v);
+  }
+  return nan ? std::numeric_limits<double>::quiet_NaN() : m;
 }
 
 template <class F>
