@@ -9,11 +9,16 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
+#include <string>
 #include <type_traits>
 #include <vector>
 
 #include <tms/backend/openmp.hpp>
+#include <tms/io/checkpoint.hpp>
+#include <tms/io/particle_csv.hpp>
+#include <tms/io/vtk.hpp>
 #include <tms/tms.hpp>
 
 #include "cases/test_core_mechanics.hpp"  // tms_test::random_cloud, bitwise_equal
@@ -335,6 +340,50 @@ TEST_CASE_TEMPLATE("Open core: a user field is stored, read by a law, carried th
   CHECK(defaulted.particles().find_field("grain_size")->values == std::vector<double>(3, 1e-6));
   ps.field("grain_size") = {1e-6};
   CHECK_THROWS_WITH_AS(Sim(B{}, ps, law, {}, cfg), doctest::Contains("'grain_size' holds 1 values"), std::invalid_argument);
+}
+
+TEST_CASE("Open core: a user field flows into particle CSV, VTU and checkpoint files without editing the core") {
+  using namespace tms_test_open;
+  using Sim = tms::Simulation<tms::OpenMP, GrainPush, tms::SoA<GrainSize>>;
+  tms::ParticleSet ps;
+  ps.add({0, 0, 0}, 1e-4);
+  ps.add({2e-4 - 1e-7, 0, 0}, 1e-4);
+  ps.field("grain_size") = {2e-6, 0.1 + 0.2};  // 0.30000000000000004: every digit must survive
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 1e-6;
+  Sim sim(tms::OpenMP{}, ps, GrainPush::Params{10.0}, {}, cfg);
+  sim.run(3);
+  const tms::ParticleSet p = sim.particles();
+  // Particle CSV: a grain_size column, read back bit for bit by a reader told of the storage's fields.
+  const std::string csv = tms::io::format_particle_csv(p);
+  CHECK(csv.rfind("x,y,z,radius,vx,vy,vz,wx,wy,wz,temperature,flags,material,grain_size\n", 0) == 0);
+  const auto fields = tms::io::csv_user_fields<Sim::storage_type>();
+  REQUIRE(fields.size() == 1);
+  const tms::ParticleSet q = tms::io::parse_particle_csv(csv, "grains.csv", 298.15, fields);
+  REQUIRE(q.find_field("grain_size") != nullptr);
+  CHECK(q.find_field("grain_size")->values == p.find_field("grain_size")->values);
+  CHECK(tms_test::bitwise_equal(q.position, p.position));
+  CHECK_THROWS_WITH_AS(tms::io::parse_particle_csv(csv, "grains.csv"), doctest::Contains("unknown column 'grain_size'"),
+                       tms::io::FormatError);  // a reader not told of it refuses it
+  // VTU: a data array named after the field.
+  const std::string vtu = tms::vtu_text(p);
+  CHECK(vtu.find("Name=\"grain_size\"") != std::string::npos);
+  CHECK(vtu.find("2e-06 0.3\n") != std::string::npos);
+  // Checkpoint: the field round trips, and a simulation resumed from the file continues the same bits.
+  const auto cp = sim.checkpoint();
+  const std::string bytes = tms::checkpoint_bytes(cp, "grains");
+  const auto path = std::filesystem::temp_directory_path() / "tms_test_open_grains.ckpt";
+  tms::write_checkpoint(path, cp, "grains");
+  const auto back = tms::read_checkpoint<Sim::state_type>(path, "grains");
+  std::filesystem::remove(path);
+  REQUIRE(back.particles.find_field("grain_size") != nullptr);
+  CHECK(back.particles.find_field("grain_size")->values == p.find_field("grain_size")->values);
+  Sim resumed(tms::OpenMP{}, back, GrainPush::Params{10.0}, {}, cfg);
+  sim.run(4);
+  resumed.run(4);
+  CHECK(tms_test::bitwise_equal(sim.particles().position, resumed.particles().position));
+  CHECK(bytes.size() > 8 + 2 * 8 * 3 * 3);
 }
 
 TEST_CASE("Open core: policies are named in any order, the rest take their defaults") {

@@ -2,11 +2,14 @@
 // states) and an optional caller blob (an application's own counters), so that a run resumes
 // bit-identically: every double is stored as its bytes. Host only; written atomically.
 //
-// Layout (little-endian host assumed, checked by a marker):
+// Layout of version 2 (little-endian host assumed, checked by a marker):
 //   "TMSCKPT\0"  u32 version  u32 0x01020304  u64 sizeof(ContactRecord<State>)  u64 n_particles
 //   u64 n_contacts  u64 steps  f64 time  u64 signature length  u64 blob length
-//   signature bytes, particle arrays (position, radius, velocity, angular velocity, temperature,
-//   material, flags), contact records, blob, u64 FNV-1a hash of everything before it.
+//   signature bytes, the particle fields' arrays (the core state fields of tms/core/fields.hpp in the
+//   order of CoreStateFields: position, radius, velocity, angular velocity, temperature, flags,
+//   material), u64 user field count and per user field (u64 name length, name, u32 components,
+//   n x components doubles), contact records, blob, u64 FNV-1a hash of everything before it.
+// Version 1 files (no user fields; material before flags) are read too.
 // The signature is a caller string (e.g. the law's name and the scenario) that read_checkpoint checks.
 #pragma once
 
@@ -19,12 +22,13 @@
 #include <vector>
 
 #include "tms/core/checkpoint.hpp"
+#include "tms/core/fields.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/io/atomic_file.hpp"
 
 namespace tms {
 
-inline constexpr std::uint32_t checkpoint_version = 1;
+inline constexpr std::uint32_t checkpoint_version = 2;
 
 namespace detail {
 inline std::uint64_t fnv1a(const char* data, std::size_t n) {
@@ -44,6 +48,13 @@ template <class T>
 void put_vector(std::string& out, const std::vector<T>& v) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+}
+
+// Where two signatures first differ, for the message that refuses a checkpoint of another run.
+inline std::string first_difference(const std::string& a, const std::string& b) {
+  std::size_t k = 0;
+  while (k < a.size() && k < b.size() && a[k] == b[k]) ++k;
+  return "they differ from character " + std::to_string(k + 1) + " on";
 }
 
 struct CheckpointReader {
@@ -90,13 +101,18 @@ std::string checkpoint_bytes(const Checkpoint<State>& cp, const std::string& sig
   detail::put(out, std::uint64_t{signature.size()});
   detail::put(out, std::uint64_t{blob.size()});
   out += signature;
-  detail::put_vector(out, p.position);
-  detail::put_vector(out, p.radius);
-  detail::put_vector(out, p.velocity);
-  detail::put_vector(out, p.angular_velocity);
-  detail::put_vector(out, p.temperature);
-  detail::put_vector(out, p.material);
-  detail::put_vector(out, p.flags);
+  for_each_field(CoreStateFields{}, [&](auto f) { detail::put_vector(out, decltype(f)::of(p)); });
+  detail::put(out, std::uint64_t{p.fields.size()});
+  for (const auto& f : p.fields) {
+    if (f.values.size() != n * f.components)
+      throw std::invalid_argument("tms: checkpoint: user field '" + f.name + "' has " + std::to_string(f.values.size()) +
+                                  " values for " + std::to_string(n) + " particles of " + std::to_string(f.components) +
+                                  " component(s)");
+    detail::put(out, std::uint64_t{f.name.size()});
+    out += f.name;
+    detail::put(out, std::uint32_t{f.components});
+    detail::put_vector(out, f.values);
+  }
   detail::put_vector(out, cp.contacts);
   out += blob;
   detail::put(out, detail::fnv1a(out.data(), out.size()));
@@ -125,8 +141,8 @@ Checkpoint<State> read_checkpoint(const std::filesystem::path& path, const std::
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
   detail::CheckpointReader r{data, 8, file};
   const auto version = r.get<std::uint32_t>();
-  if (version != checkpoint_version)
-    throw std::runtime_error(file + ": checkpoint version " + std::to_string(version) + ", this program reads version " +
+  if (version != checkpoint_version && version != 1)
+    throw std::runtime_error(file + ": checkpoint version " + std::to_string(version) + ", this program reads versions 1 to " +
                              std::to_string(checkpoint_version));
   if (r.get<std::uint32_t>() != 0x01020304u) throw std::runtime_error(file + ": checkpoint from a machine of other byte order");
   if (detail::fnv1a(data.data(), data.size() - 8) != stored)
@@ -145,16 +161,34 @@ Checkpoint<State> read_checkpoint(const std::filesystem::path& path, const std::
   const std::string signature = data.substr(r.pos, sig_len);
   r.pos += sig_len;
   if (!expected_signature.empty() && signature != expected_signature)
-    throw std::runtime_error(file + ": checkpoint was written by another run (signature '" + signature.substr(0, 80) +
-                             "', expected '" + expected_signature.substr(0, 80) + "')");
+    throw std::runtime_error(file + ": checkpoint was written by another run:\n  its signature: " + signature +
+                             "\n  this run's:     " + expected_signature + "\n  (" + detail::first_difference(signature, expected_signature) + ")");
   ParticleSet& p = cp.particles;
-  r.get_vector(p.position, n);
-  r.get_vector(p.radius, n);
-  r.get_vector(p.velocity, n);
-  r.get_vector(p.angular_velocity, n);
-  r.get_vector(p.temperature, n);
-  r.get_vector(p.material, n);
-  r.get_vector(p.flags, n);
+  if (version == 1) {
+    r.get_vector(p.position, n);
+    r.get_vector(p.radius, n);
+    r.get_vector(p.velocity, n);
+    r.get_vector(p.angular_velocity, n);
+    r.get_vector(p.temperature, n);
+    r.get_vector(p.material, n);
+    r.get_vector(p.flags, n);
+  } else {
+    for_each_field(CoreStateFields{}, [&](auto f) { r.get_vector(decltype(f)::of(p), n); });
+    const auto user = r.get<std::uint64_t>();
+    if (user > 1024) throw std::runtime_error(file + ": checkpoint is corrupted (" + std::to_string(user) + " user fields)");
+    for (std::uint64_t k = 0; k < user; ++k) {
+      FieldValues f;
+      const auto len = r.get<std::uint64_t>();
+      r.need(len);
+      f.name = data.substr(r.pos, len);
+      r.pos += len;
+      f.components = r.get<std::uint32_t>();
+      if (f.components != 1 && f.components != 3)
+        throw std::runtime_error(file + ": checkpoint is corrupted (user field '" + f.name + "' of " + std::to_string(f.components) + " components)");
+      r.get_vector(f.values, n * f.components);
+      p.fields.push_back(std::move(f));
+    }
+  }
   r.get_vector(cp.contacts, nc);
   r.need(blob_len);
   if (blob) *blob = data.substr(r.pos, blob_len);

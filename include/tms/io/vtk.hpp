@@ -9,8 +9,10 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "tms/core/fields.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
 #include "tms/io/atomic_file.hpp"
@@ -39,47 +41,73 @@ inline void vtu_scalars(std::string& out, const char* name, const char* type, st
   }
   out += "        </DataArray>\n";
 }
+inline void vtu_vectors(std::string& out, const char* name, std::size_t n, const auto& value) {
+  out += "        <DataArray type=\"Float64\" Name=\"";
+  out += name;
+  out += "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  char buf[96];
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 v = value(i);
+    std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", v.x, v.y, v.z);
+    out += buf;
+  }
+  out += "        </DataArray>\n";
+}
 }  // namespace detail
 
-// The VTU text of one snapshot.
+// The VTU text of one snapshot: the points (positions), then a data array per field of the particle
+// fields' list that is marked for VTU (tms/core/fields.hpp: radius, velocity, temperature, the flags bit
+// by bit as outer and defect), the observer fields of `f`, and every user field of the set
+// (ParticleSet::fields: one array, 1 or 3 components, named after the field).
 inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
   const std::size_t n = p.size();
-  auto need = [n](std::size_t size, const char* what) {
+  auto need = [n](std::size_t size, const std::string& what) {
     if (size != 0 && size != n)
-      throw std::invalid_argument(std::string("vtu: field ") + what + " has " + std::to_string(size) +
-                                  " values for " + std::to_string(n) + " particles");
+      throw std::invalid_argument("vtu: field " + what + " has " + std::to_string(size) + " values for " +
+                                  std::to_string(n) + " particles");
   };
   need(p.radius.size(), "radius");
   need(f.coordination.size(), "coordination");
   need(f.neck_ratio.size(), "neck_ratio");
+  for (const auto& u : p.fields) {
+    if (u.components != 1 && u.components != 3)
+      throw std::invalid_argument("vtu: field " + u.name + " has " + std::to_string(u.components) + " components; allowed: 1 or 3");
+    need(u.values.size() / u.components, u.name);
+  }
   std::string out;
   out.reserve(n * 160 + 1024);
   out += "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
   out += "  <UnstructuredGrid>\n    <Piece NumberOfPoints=\"" + std::to_string(n) + "\" NumberOfCells=\"" +
          std::to_string(n) + "\">\n";
   out += "      <PointData Scalars=\"temperature\">\n";
-  if (p.temperature.size() == n) detail::vtu_scalars(out, "temperature", "Float64", n, [&](std::size_t i) { return p.temperature[i]; });
-  if (p.radius.size() == n) detail::vtu_scalars(out, "radius", "Float64", n, [&](std::size_t i) { return p.radius[i]; });
+  for_each_field(CoreStateFields{}, [&](auto fld) {
+    using F = decltype(fld);
+    using T = typename F::value_type;
+    const auto& values = F::of(p);
+    if constexpr (F::vtu) {
+      if (values.size() != n) return;
+      if constexpr (std::is_same_v<F, field::Flags>) {
+        detail::vtu_scalars(out, "outer", "Int32", n, [&](std::size_t i) { return (values[i] & flag::outer) ? 1 : 0; });
+        detail::vtu_scalars(out, "defect", "Int32", n, [&](std::size_t i) { return (values[i] & flag::defect) ? 1 : 0; });
+      } else if constexpr (std::is_same_v<T, Vec3>) {
+        detail::vtu_vectors(out, F::name, n, [&](std::size_t i) { return values[i]; });
+      } else {
+        detail::vtu_scalars(out, F::name, "Float64", n, [&](std::size_t i) { return values[i]; });
+      }
+    }
+  });
   if (f.coordination.size() == n)
     detail::vtu_scalars(out, "coordination", "Float64", n, [&](std::size_t i) { return f.coordination[i]; });
   if (f.neck_ratio.size() == n)
     detail::vtu_scalars(out, "neck_ratio", "Float64", n, [&](std::size_t i) { return f.neck_ratio[i]; });
-  if (p.flags.size() == n) {
-    detail::vtu_scalars(out, "outer", "Int32", n, [&](std::size_t i) { return (p.flags[i] & flag::outer) ? 1 : 0; });
-    detail::vtu_scalars(out, "defect", "Int32", n, [&](std::size_t i) { return (p.flags[i] & flag::defect) ? 1 : 0; });
-  }
   for (const auto& [name, values] : f.extra) {
-    need(values.size(), name.c_str());
+    need(values.size(), name);
     if (values.size() == n) detail::vtu_scalars(out, name.c_str(), "Float64", n, [&](std::size_t i) { return values[i]; });
   }
-  if (p.velocity.size() == n) {
-    out += "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-    char buf[96];
-    for (std::size_t i = 0; i < n; ++i) {
-      std::snprintf(buf, sizeof buf, "%.9g %.9g %.9g\n", p.velocity[i].x, p.velocity[i].y, p.velocity[i].z);
-      out += buf;
-    }
-    out += "        </DataArray>\n";
+  for (const auto& u : p.fields) {
+    if (u.values.size() != n * u.components) continue;
+    if (u.components == 1) detail::vtu_scalars(out, u.name.c_str(), "Float64", n, [&](std::size_t i) { return u.values[i]; });
+    else detail::vtu_vectors(out, u.name.c_str(), n, [&](std::size_t i) { return Vec3{u.values[3 * i], u.values[3 * i + 1], u.values[3 * i + 2]}; });
   }
   out += "      </PointData>\n      <Points>\n";
   out += "        <DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
