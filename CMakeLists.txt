@@ -1,8 +1,10 @@
 # tms: a header-only C++20 DEM library for sintering of powder compacts under heat.
 # Targets: tms::tms (the headers), tms::openmp (host backend), tms::cuda (CUDA/Thrust backend, with
 # TMS_ENABLE_CUDA) and tms::cuda_on_cpu (the CUDA backend's source compiled by the host compiler over
-# Thrust's OpenMP device system, whenever the CCCL headers are found). The library's targets carry
-# usage requirements only: no global flags, no warnings (those are set on our own tests and examples).
+# Thrust's OpenMP device system, whenever the CCCL headers are found). Optional components, each made
+# only when its dependency is found: tms::benchmark (Google Benchmark) and tms::toml (toml++). The
+# library's targets carry usage requirements only: no global flags, no warnings (those are set on our
+# own tests and examples).
 cmake_minimum_required(VERSION 3.21...3.25)
 
 # The version lives in one place: include/tms/config.hpp.
@@ -87,6 +89,10 @@ cmake_dependent_option(TMS_ENABLE_THRUST_OMP
   "Build tms::cuda_on_cpu (the CUDA backend over Thrust's OpenMP device system) and its tests" ON
   "TMS_CCCL_INCLUDE_DIR" OFF)
 
+# The optional components' dependencies (CMAKE_DISABLE_FIND_PACKAGE_<name>=ON leaves one out).
+find_package(benchmark CONFIG QUIET)     # Google Benchmark: tms::benchmark
+find_package(tomlplusplus CONFIG QUIET)  # toml++: tms::toml
+
 # ---- library targets ----------------------------------------------------------------------------
 add_library(tms INTERFACE)
 add_library(tms::tms ALIAS tms)
@@ -120,6 +126,26 @@ if(TMS_ENABLE_THRUST_OMP)
   target_compile_definitions(tms_cuda_on_cpu INTERFACE THRUST_DEVICE_SYSTEM=THRUST_DEVICE_SYSTEM_OMP)
   target_link_libraries(tms_cuda_on_cpu INTERFACE tms OpenMP::OpenMP_CXX)
   list(APPEND _tms_exported tms_cuda_on_cpu)
+endif()
+
+# Optional components: a header that needs a component's dependency is listed here; it is compiled
+# alone against its component's target (tests/headers) and installed only with that component.
+set(TMS_BENCHMARK_HEADERS tms/benchmark/timing.hpp)
+set(TMS_TOML_HEADERS tms/io/scenario_toml.hpp)
+set(_tms_components "")
+if(TARGET benchmark::benchmark)
+  add_library(tms_benchmark INTERFACE)  # the timed loops of tms/benchmark/timing.hpp
+  add_library(tms::benchmark ALIAS tms_benchmark)
+  set_target_properties(tms_benchmark PROPERTIES EXPORT_NAME benchmark)
+  target_link_libraries(tms_benchmark INTERFACE tms benchmark::benchmark)
+  list(APPEND _tms_components benchmark)
+endif()
+if(TARGET tomlplusplus::tomlplusplus)
+  add_library(tms_toml INTERFACE)  # scenarios read from TOML: tms/io/scenario_toml.hpp
+  add_library(tms::toml ALIAS tms_toml)
+  set_target_properties(tms_toml PROPERTIES EXPORT_NAME toml)
+  target_link_libraries(tms_toml INTERFACE tms tomlplusplus::tomlplusplus)
+  list(APPEND _tms_components toml)
 endif()
 
 if(TMS_ENABLE_CUDA)
@@ -185,7 +211,12 @@ if(TMS_ENABLE_CUDA)
 endif()
 
 if(PROJECT_IS_TOP_LEVEL)
+  list(JOIN _tms_components ", " _tms_components_text)
+  if(NOT _tms_components)
+    set(_tms_components_text "none (no Google Benchmark, no toml++)")
+  endif()
   message(STATUS "tms ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}; CUDA ${TMS_ENABLE_CUDA}; "
                  "Thrust-OMP ${TMS_ENABLE_THRUST_OMP}; tests ${TMS_BUILD_TESTS}; "
-                 "examples ${TMS_BUILD_EXAMPLES}; benchmarks ${TMS_BUILD_BENCHMARKS}")
+                 "examples ${TMS_BUILD_EXAMPLES}; benchmarks ${TMS_BUILD_BENCHMARKS}; "
+                 "optional components: ${_tms_components_text}")
 endif()

@@ -1,10 +1,11 @@
 # benchmarks: one Google Benchmark executable per backend. Each driver includes a generated header that
 # includes every benchmarks/cases/*.hpp; a case registers its benchmarks for TMS_BENCH_BACKEND (the
-# backend type of that driver) and reads packed beds through tms::bench::load_packed_bed.
-find_package(benchmark QUIET)
-if(NOT benchmark_FOUND)
+# backend type of that driver), reads the packed beds with <tms/benchmark/packed_bed.hpp> and times
+# with <tms/benchmark/timing.hpp>: the installed helpers (tms::benchmark) that users time their own
+# laws with.
+if(NOT TARGET tms::benchmark)  # made by the top-level CMakeLists.txt where Google Benchmark is found
   message(WARNING "Google Benchmark not found (Debian: libbenchmark-dev; scripts/install-deps installs "
-                  "it): the benchmarks are not built")
+                  "it): the benchmarks and tms::benchmark are not built")
   return()
 endif()
 
@@ -14,8 +15,8 @@ tms_case_list("${TMS_BENCH_GENERATED_DIR}/tms_bench_cases.hpp" "${CMAKE_CURRENT_
 # tms_add_bench_driver(<target> <source> <backend targets>...)
 function(tms_add_bench_driver target source)
   add_executable(${target} ${source})
-  target_include_directories(${target} PRIVATE "${TMS_BENCH_GENERATED_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_link_libraries(${target} PRIVATE ${ARGN} benchmark::benchmark)
+  target_include_directories(${target} PRIVATE "${TMS_BENCH_GENERATED_DIR}")
+  target_link_libraries(${target} PRIVATE ${ARGN} tms::benchmark)
   target_compile_definitions(${target} PRIVATE "TMS_SHARED_DATA_DIR=\"${TMS_SHARED_DATA_DIR}\"")
   # Benchmarks are measured at -O3 whatever the build type (Release already is).
   target_compile_options(${target} PRIVATE
@@ -30,11 +31,11 @@ if(TARGET tms::cuda)
 endif()
 
 if(TMS_BUILD_TESTS)
-  # Cheap checks that run with the tests: the packed-bed reader, and that the benchmarks register.
+  # Cheap checks that run with the tests: the packed-bed reader (tms/benchmark/packed_bed.hpp), and
+  # that the benchmarks register.
   find_package(doctest QUIET)
   if(doctest_FOUND)
     add_executable(tms_packed_bed_check driver_packed_bed_check.cpp)
-    target_include_directories(tms_packed_bed_check PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
     target_link_libraries(tms_packed_bed_check PRIVATE tms::tms doctest::doctest)
     target_compile_definitions(tms_packed_bed_check PRIVATE "TMS_SHARED_DATA_DIR=\"${TMS_SHARED_DATA_DIR}\"")
     tms_target_warnings(tms_packed_bed_check)

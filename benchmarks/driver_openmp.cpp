@@ -7,7 +7,7 @@
 
 #include <tms/backend/openmp.hpp>
 
-#include "packed_bed.hpp"
+#include <tms/benchmark/packed_bed.hpp>
 
 #define TMS_BENCH_BACKEND tms::OpenMP
 #define TMS_BENCH_BACKEND_NAME "openmp"

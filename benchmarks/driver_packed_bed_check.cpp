@@ -1,16 +1,17 @@
-// Checks of benchmarks/packed_bed.hpp (run with the tests): the shared packings load with the sizes
+// Checks of tms/benchmark/packed_bed.hpp (run with the tests): the shared packings load with the sizes
 // their README states, and malformed files are rejected with the file and line named.
 #define DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
 #include <string>
 
-#include "packed_bed.hpp"
+#include <tms/benchmark/packed_bed.hpp>
 
 namespace {
 
@@ -60,6 +61,37 @@ TEST_CASE("load_packed_bed names the file and the line of a malformed entry") {
 
   CHECK(error_of("/nonexistent/packed-bed.txt").find("cannot open '/nonexistent/packed-bed.txt'") !=
         std::string::npos);
+}
+
+TEST_CASE("packed_bed(n) reads <folder>/packed-bed-<n/1000>k.txt and checks its size") {
+  const auto folder = std::filesystem::temp_directory_path() / "tms_packed_bed_check_folder";
+  std::filesystem::create_directories(folder);
+  {
+    std::ofstream out(folder / "packed-bed-1k.txt");
+    for (int i = 0; i < 1000; ++i) out << i << " " << 2e-7 * i << " 0 0 1e-7\n";
+  }
+  const tms::ParticleSet p = tms::bench::packed_bed(1000, folder.string());
+  REQUIRE(p.size() == 1000);
+  CHECK(p.position[999].x == doctest::Approx(999 * 2e-7));
+
+  std::ofstream(folder / "packed-bed-2k.txt") << "1 0 0 0 1e-7\n2 1 0 0 1e-7\n";
+  CHECK_THROWS_WITH_AS(tms::bench::packed_bed(2000, folder.string()),
+                       doctest::Contains("holds 2 particles, not 2000"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(tms::bench::packed_bed(1500, folder.string()), doctest::Contains("whole number of thousands"),
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(tms::bench::packed_bed(1000, ""), doctest::Contains("TMS_DATA_DIR"), std::invalid_argument);
+  std::filesystem::remove_all(folder);
+}
+
+TEST_CASE("data_dir: TMS_DATA_DIR at run time, else the folder compiled in") {
+  const char* before = std::getenv("TMS_DATA_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("TMS_DATA_DIR", "/some/beds", 1);
+  CHECK(tms::bench::data_dir() == "/some/beds");
+  ::setenv("TMS_DATA_DIR", "", 1);  // empty counts as unset
+  CHECK(tms::bench::data_dir() == TMS_SHARED_DATA_DIR);
+  if (before) ::setenv("TMS_DATA_DIR", saved.c_str(), 1);
+  else ::unsetenv("TMS_DATA_DIR");
 }
 
 TEST_CASE("the shared 20k packed bed matches its README") {

@@ -9,7 +9,8 @@
 #include <algorithm>
 #include <chrono>
 
-#include "bench_common.hpp"
+#include "tms/benchmark/packed_bed.hpp"
+#include "tms/benchmark/timing.hpp"
 #include "tms/analysis/shrinkage.hpp"
 
 namespace tms_bench_analysis {

@@ -10,7 +10,8 @@
 #include <chrono>
 #include <string>
 
-#include "bench_common.hpp"
+#include "tms/benchmark/packed_bed.hpp"
+#include "tms/benchmark/timing.hpp"
 #include "tms/contact/hertz_mindlin.hpp"
 #include "tms/core/simulation.hpp"
 

@@ -12,7 +12,8 @@
 #include <string>
 #include <type_traits>
 
-#include "bench_common.hpp"
+#include "tms/benchmark/packed_bed.hpp"
+#include "tms/benchmark/timing.hpp"
 #include "tms/contact/no_force.hpp"
 #include "tms/core/integrator.hpp"
 #include "tms/core/simulation.hpp"

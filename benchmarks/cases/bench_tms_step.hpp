@@ -29,7 +29,8 @@
 #include <string>
 #include <type_traits>
 
-#include "bench_common.hpp"
+#include "tms/benchmark/packed_bed.hpp"
+#include "tms/benchmark/timing.hpp"
 #include "tms/analysis/contact_sums.hpp"
 #include "tms/analysis/particle_sums.hpp"
 #include "tms/analysis/profiles.hpp"

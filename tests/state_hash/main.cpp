@@ -31,7 +31,9 @@
 #include <tms/thermal/radiation.hpp>
 #include <tms/sample/outer_layer.hpp>
 
-#include "../../benchmarks/packed_bed.hpp"
+// By path, not <tms/...>: the base commits built by scripts/state-hash predate tms/benchmark/.
+#define TMS_SHARED_DATA_DIR "../shared/data"  // the default folder when TMS_DATA_DIR is not set
+#include "../../include/tms/benchmark/packed_bed.hpp"
 
 namespace {
 

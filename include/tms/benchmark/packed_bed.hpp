@@ -1,10 +1,20 @@
-// benchmarks/packed_bed.hpp: reads the benchmark packings (/work/shared/data/packed-bed-*.txt, see
-// the README beside them) into a tms::ParticleSet. Host only; errors name the file and the line.
+// tms/benchmark/packed_bed.hpp: the shared benchmark packings (packed-bed-20k.txt, packed-bed-100k.txt:
+// jammed spheres in a cylinder, see the README beside them) read into a tms::ParticleSet, so that
+// every benchmark, tms's own and a user's, times the same particles. Host only; needs nothing but
+// tms::tms (the timed loops are tms/benchmark/timing.hpp, which needs Google Benchmark).
+//
+//   const tms::ParticleSet bed = tms::bench::packed_bed(20000);       // from tms::bench::data_dir()
+//   const tms::ParticleSet own = tms::bench::load_packed_bed("my-bed.txt");
+//
+// Where the beds are: the environment variable TMS_DATA_DIR at run time, else the folder the program
+// was compiled with (-DTMS_SHARED_DATA_DIR="..."; tms's own benchmarks get the CMake cache variable of
+// that name). Errors name the file, and the line of a malformed entry.
 #pragma once
 
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <cstdlib>
 #include <fstream>
 #include <stdexcept>
@@ -13,18 +23,19 @@
 #include <system_error>
 
 #include "tms/core/particles.hpp"
-
-#ifndef TMS_SHARED_DATA_DIR
-#define TMS_SHARED_DATA_DIR "../shared/data"  // the benchmarks' CMake passes the configured folder
-#endif
+#include "tms/core/vec3.hpp"
 
 namespace tms::bench {
 
-// The folder holding packed-bed-*.txt: environment variable TMS_DATA_DIR if set and not empty,
-// else the folder configured at build time (CMake cache variable TMS_SHARED_DATA_DIR).
+// The folder holding packed-bed-*.txt: the environment variable TMS_DATA_DIR if set and not empty,
+// else TMS_SHARED_DATA_DIR if the program was compiled with it, else "" (none known).
 inline std::string data_dir() {
   if (const char* env = std::getenv("TMS_DATA_DIR"); env != nullptr && *env != '\0') return env;
+#ifdef TMS_SHARED_DATA_DIR
   return TMS_SHARED_DATA_DIR;
+#else
+  return {};
+#endif
 }
 
 namespace detail {
@@ -83,6 +94,29 @@ inline tms::ParticleSet load_packed_bed(const std::string& path) {
   if (particles.size() == 0) throw std::runtime_error("load_packed_bed: '" + path + "' holds no particles");
   particles.complete();
   return particles;
+}
+
+// The shared bed of n particles, <folder>/packed-bed-<n/1000>k.txt (n = 20000 or 100000 in the shared
+// data). Throws std::invalid_argument when no folder is known or n is not a whole number of thousands,
+// std::runtime_error when the file is missing, malformed or holds another number of particles.
+inline tms::ParticleSet packed_bed(std::size_t n, const std::string& folder = data_dir()) {
+  if (n == 0 || n % 1000 != 0) {
+    throw std::invalid_argument("packed_bed: n = " + std::to_string(n) +
+                                ": the shared beds hold a whole number of thousands of particles (20000, 100000)");
+  }
+  const std::string name = "packed-bed-" + std::to_string(n / 1000) + "k.txt";
+  if (folder.empty()) {
+    throw std::invalid_argument("packed_bed: no folder for " + name +
+                                ": set the environment variable TMS_DATA_DIR to the folder that holds it, or "
+                                "compile with -DTMS_SHARED_DATA_DIR=\"<folder>\"");
+  }
+  const std::string path = folder + "/" + name;
+  tms::ParticleSet bed = load_packed_bed(path);
+  if (bed.size() != n) {
+    throw std::runtime_error("packed_bed: '" + path + "' holds " + std::to_string(bed.size()) + " particles, not " +
+                             std::to_string(n));
+  }
+  return bed;
 }
 
 }  // namespace tms::bench
