@@ -41,8 +41,16 @@ endif()
 
 add_subdirectory(headers)
 
-# The installed package, used as an outside project would (find_package(tms) + tms::openmp).
+# The installed package, used as an outside project would: find_package(tms) + tms::openmp, and the
+# optional components this build has (tms::benchmark, tms::toml), each asked for by COMPONENTS.
 if(TMS_INSTALL)
+  set(_tms_consumer_components "")
+  foreach(_component benchmark toml)
+    if(TARGET tms::${_component})
+      list(APPEND _tms_consumer_components ${_component})
+    endif()
+  endforeach()
+  list(JOIN _tms_consumer_components "," _tms_consumer_components)
   add_test(NAME tms_install_consumer
     COMMAND "${CMAKE_COMMAND}"
       "-DTMS_BUILD_DIR=${PROJECT_BINARY_DIR}"
@@ -52,6 +60,7 @@ if(TMS_INSTALL)
       "-DTMS_GENERATOR=${CMAKE_GENERATOR}"
       "-DTMS_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
       "-DTMS_CXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+      "-DTMS_COMPONENTS=${_tms_consumer_components}"
       -P "${PROJECT_SOURCE_DIR}/cmake/TmsInstallCheck.cmake")
-  set_tests_properties(tms_install_consumer PROPERTIES LABELS install)
+  set_tests_properties(tms_install_consumer PROPERTIES LABELS install PROCESSORS ${TMS_TEST_THREADS})
 endif()
