@@ -1,7 +1,8 @@
 # tests: one doctest executable per backend. Each driver includes a generated header that includes
 # every tests/cases/*.hpp, so a case is written once and runs on every backend of the build
 # (TEST_CASE_TEMPLATE over TMS_TEST_BACKENDS). Plus: every public header compiled alone
-# (tests/headers) and a consumer project built against the installed package (tests/install).
+# (tests/headers), a consumer project built against the installed package (tests/install), and the
+# programs shown in the README and in doc comments checked against the files that are built.
 find_package(doctest QUIET)
 if(NOT doctest_FOUND)
   message(FATAL_ERROR "tms tests need doctest (Debian: doctest-dev; scripts/install-deps installs it), "
@@ -63,4 +64,30 @@ if(TMS_INSTALL)
       "-DTMS_COMPONENTS=${_tms_consumer_components}"
       -P "${PROJECT_SOURCE_DIR}/cmake/TmsInstallCheck.cmake")
   set_tests_properties(tms_install_consumer PROPERTIES LABELS install PROCESSORS ${TMS_TEST_THREADS})
+endif()
+
+# Programs shown in the docs are the files that are built and run, byte for byte.
+# tms_add_doc_snippet_test(<name> <document> <marker> <program> [comment])
+function(tms_add_doc_snippet_test name doc marker program)
+  set(_style markdown)
+  if(ARGC GREATER 4)
+    set(_style ${ARGV4})
+  endif()
+  add_test(NAME tms_doc_snippet_${name}
+    COMMAND "${CMAKE_COMMAND}" "-DTMS_DOC=${PROJECT_SOURCE_DIR}/${doc}" "-DTMS_MARKER=${marker}"
+      "-DTMS_FILE=${PROJECT_SOURCE_DIR}/${program}" "-DTMS_STYLE=${_style}"
+      "-DTMS_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}" -P "${PROJECT_SOURCE_DIR}/cmake/TmsDocSnippetCheck.cmake")
+  set_tests_properties(tms_doc_snippet_${name} PROPERTIES LABELS docs)
+endfunction()
+tms_add_doc_snippet_test(readme_library README.md "## Using the library" examples/library_snippet/main.cpp)
+tms_add_doc_snippet_test(readme_benchmark README.md "### Timing a law of your own" tests/install/bench_own_law.cpp)
+tms_add_doc_snippet_test(timing_header include/tms/benchmark/timing.hpp "A complete program"
+                         tests/install/bench_own_law.cpp comment)
+
+# The README's library snippet runs (built as tms-library-snippet by examples/) and prints its result.
+if(TMS_BUILD_EXAMPLES)
+  add_test(NAME tms_library_snippet COMMAND tms_example_library_snippet)
+  set_tests_properties(tms_library_snippet PROPERTIES LABELS docs PROCESSORS ${TMS_TEST_THREADS}
+    ENVIRONMENT "OMP_NUM_THREADS=${TMS_TEST_THREADS}"
+    PASS_REGULAR_EXPRESSION "particles after [0-9.]+ s in the furnace at 1350 °C: mean [0-9]+ °C, outer layer [0-9]+ °C")
 endif()
