@@ -75,8 +75,8 @@ TEST_CASE("packed_bed(n) reads <folder>/packed-bed-<n/1000>k.txt and checks its 
   CHECK(p.position[999].x == doctest::Approx(999 * 2e-7));
 
   std::ofstream(folder / "packed-bed-2k.txt") << "1 0 0 0 1e-7\n2 1 0 0 1e-7\n";
-  CHECK_THROWS_WITH_AS(tms::bench::packed_bed(2000, folder.string()),
-                       doctest::Contains("holds 2 particles, not 2000"), std::runtime_error);
+  CHECK_THROWS_WITH_AS(tms::bench::packed_bed(2000, folder.string()), doctest::Contains("holds 2 particles, not 2000"),
+                       std::runtime_error);
   CHECK_THROWS_WITH_AS(tms::bench::packed_bed(1500, folder.string()), doctest::Contains("whole number of thousands"),
                        std::invalid_argument);
   CHECK_THROWS_WITH_AS(tms::bench::packed_bed(1000, ""), doctest::Contains("TMS_DATA_DIR"), std::invalid_argument);
@@ -90,8 +90,11 @@ TEST_CASE("data_dir: TMS_DATA_DIR at run time, else the folder compiled in") {
   CHECK(tms::bench::data_dir() == "/some/beds");
   ::setenv("TMS_DATA_DIR", "", 1);  // empty counts as unset
   CHECK(tms::bench::data_dir() == TMS_SHARED_DATA_DIR);
-  if (before) ::setenv("TMS_DATA_DIR", saved.c_str(), 1);
-  else ::unsetenv("TMS_DATA_DIR");
+  if (before) {
+    ::setenv("TMS_DATA_DIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("TMS_DATA_DIR");
+  }
 }
 
 TEST_CASE("the shared 20k packed bed matches its README") {

@@ -33,8 +33,8 @@ int main() {
   tms::SimulationConfig config;
   config.time_step = 0.01;     // [s]
   config.mass_scale = 1.8e19;  // S_m, the paper's mass scaling (MODEL.md 1)
-  tms::Simulation<tms::OpenMP, tms::TmsContact<>, Heat> sim(tms::OpenMP{}, particles, tms::TmsContact<>::make(),
-                                                           heat, config);
+  using Simulation = tms::Simulation<tms::OpenMP, tms::TmsContact<>, Heat>;
+  Simulation sim(tms::OpenMP{}, particles, tms::TmsContact<>::make(), heat, config);
   sim.set_environment([](double /*time*/) { return 1623.15; });  // furnace temperature [K]
   sim.run(300);
 
