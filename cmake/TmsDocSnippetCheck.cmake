@@ -7,11 +7,8 @@
 #   indented "//     " (a blank line: "//"), up to the line "// (end of example)".
 # Fails naming both files, with the differing lines where `diff` exists.
 cmake_minimum_required(VERSION 3.21)  # script mode: this version's policies
-foreach(_var TMS_DOC TMS_MARKER TMS_FILE)
-  if(NOT DEFINED ${_var} OR "${${_var}}" STREQUAL "")
-    message(FATAL_ERROR "TmsDocSnippetCheck.cmake: -D${_var}=... is required")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/TmsScriptArguments.cmake")
+tms_require_arguments(TmsDocSnippetCheck.cmake TMS_DOC TMS_MARKER TMS_FILE)
 if(NOT TMS_STYLE)
   set(TMS_STYLE markdown)
 endif()

@@ -6,11 +6,9 @@
 # TMS_CXX_COMPILER, TMS_CXX_LAUNCHER (may be empty), TMS_COMPONENTS (comma-separated: benchmark, toml;
 # may be empty).
 cmake_minimum_required(VERSION 3.21)  # script mode: this version's policies (IN_LIST)
-foreach(_var TMS_BUILD_DIR TMS_CONSUMER_SOURCE_DIR TMS_WORK_DIR TMS_GENERATOR TMS_CXX_COMPILER)
-  if(NOT DEFINED ${_var} OR "${${_var}}" STREQUAL "")
-    message(FATAL_ERROR "TmsInstallCheck.cmake: -D${_var}=... is required")
-  endif()
-endforeach()
+include("${CMAKE_CURRENT_LIST_DIR}/TmsScriptArguments.cmake")
+tms_require_arguments(TmsInstallCheck.cmake
+  TMS_BUILD_DIR TMS_CONSUMER_SOURCE_DIR TMS_WORK_DIR TMS_GENERATOR TMS_CXX_COMPILER)
 if(NOT TMS_CONFIG)
   set(TMS_CONFIG Release)
 endif()
