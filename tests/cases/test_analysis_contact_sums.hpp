@@ -6,6 +6,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cmath>
 
 #include <tms/analysis/contact_sums.hpp>
@@ -51,8 +53,8 @@ TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables 
   CHECK(dev.contacts == host.contacts);
   CHECK(dev.particles == host.particles);
   CHECK(dev.mean_coordination == host.mean_coordination);
-  CHECK(dev.mean_neck_ratio == doctest::Approx(host.mean_neck_ratio).epsilon(1e-12));
-  CHECK(dev.mean_neck_ratio_squared == doctest::Approx(host.mean_neck_ratio_squared).epsilon(1e-12));
+  CHECK(dev.mean_neck_ratio == tms_test::rel(host.mean_neck_ratio).epsilon(1e-12));
+  CHECK(dev.mean_neck_ratio_squared == tms_test::rel(host.mean_neck_ratio_squared).epsilon(1e-12));
   const tms::RegimeCounts rh = tms::count_regimes(recs);
   CHECK(cs.regimes.elastic == rh.elastic);
   CHECK(cs.regimes.sintering == rh.sintering);
@@ -62,7 +64,7 @@ TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables 
   const tms::SampleDimensions d = tms::sample_dimensions(p);
   const double probe = 0.3 * d.diameter;
   const double local = tms::local_solid_fraction(p, tms::probe_lens_volume(sim, d.centre, probe), d.centre, probe);
-  CHECK(local == doctest::Approx(tms::local_solid_fraction(p, recs, d.centre, probe)).epsilon(1e-12));
+  CHECK(local == tms_test::rel(tms::local_solid_fraction(p, recs, d.centre, probe)).epsilon(1e-12));
   CHECK(local > 0.5);
   CHECK(local < 0.8);
 }
@@ -74,16 +76,16 @@ TEST_CASE_TEMPLATE("particle_sums: backend reductions equal the host observables
   const auto recs = sim.contacts();
   const tms::SampleDimensions host = tms::sample_dimensions(p), dev = tms::sample_dimensions(sim);
   CHECK(dev.height == host.height);  // extremes and the same sums over the same values
-  CHECK(dev.diameter == doctest::Approx(host.diameter).epsilon(1e-13));
-  CHECK(dev.centre.x == doctest::Approx(host.centre.x).epsilon(1e-12));
+  CHECK(dev.diameter == tms_test::rel(host.diameter).epsilon(1e-13));
+  CHECK(dev.centre.x == tms_test::rel(host.centre.x).epsilon(1e-12));
   CHECK(dev.centre.z == host.centre.z);
-  CHECK(dev.volume == doctest::Approx(host.volume).epsilon(1e-12));
+  CHECK(dev.volume == tms_test::rel(host.volume).epsilon(1e-12));
   const double R = p.radius[0];
   for (const double probe : {2.0 * R, 0.3 * host.diameter}) {
     CHECK(tms::probe_average_temperature(sim, host.centre, probe) ==
-          doctest::Approx(tms::probe_average(p, p.temperature, host.centre, probe)).epsilon(1e-12));
+          tms_test::rel(tms::probe_average(p, p.temperature, host.centre, probe)).epsilon(1e-12));
     CHECK(tms::local_solid_fraction(sim, host.centre, probe) ==
-          doctest::Approx(tms::local_solid_fraction(p, recs, host.centre, probe)).epsilon(1e-12));
+          tms_test::rel(tms::local_solid_fraction(p, recs, host.centre, probe)).epsilon(1e-12));
   }
   // a probe outside the sample: no particle reaches it
   CHECK(std::isnan(tms::probe_average_temperature(sim, host.centre + tms::Vec3{10 * host.diameter, 0, 0}, 2 * R)));
@@ -100,9 +102,9 @@ TEST_CASE_TEMPLATE("particle_sums: backend reductions equal the host observables
   const tms::TemperatureSums t = tms::temperature_sums(sim);
   REQUIRE(no > 0);
   CHECK(t.outer == no);
-  CHECK(t.mean == doctest::Approx(ts / ws).epsilon(1e-13));
-  CHECK(t.outer_mean == doctest::Approx(so / static_cast<double>(no)).epsilon(1e-13));
-  CHECK(t.outer_mean != doctest::Approx(t.mean).epsilon(1e-6));  // the field has a gradient: the sums differ
+  CHECK(t.mean == tms_test::rel(ts / ws).epsilon(1e-13));
+  CHECK(t.outer_mean == tms_test::rel(so / static_cast<double>(no)).epsilon(1e-13));
+  CHECK(t.outer_mean != tms_test::rel(t.mean).epsilon(1e-6));  // the field has a gradient: the sums differ
   CHECK(tms::nearest_surface_distance(sim, q) == dmin);
   CHECK(tms::nearest_particle_temperature(sim, q) == Tc);
 }
@@ -124,7 +126,7 @@ TEST_CASE_TEMPLATE("particle_sums: the sample's size of 20,000 particles, with a
     const tms::SampleDimensions host = tms::sample_dimensions(sim.particles()), dev = tms::sample_dimensions(sim);
     REQUIRE(ps.size() > 4 * 4096);
     CHECK(dev.height == host.height);
-    CHECK(dev.diameter == doctest::Approx(host.diameter).epsilon(1e-13));
+    CHECK(dev.diameter == tms_test::rel(host.diameter).epsilon(1e-13));
     CHECK(dev.diameter > 0.5 * host.height);
   }
 }

@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -71,21 +73,21 @@ TEST_CASE("observables: coordination and neck size of a lattice") {
   const auto s = tms::neck_statistics(p, c);
   // r_c/R = sqrt(4 R* delta)/(2 R*) with R* = R/2: sqrt(2 R delta)/R
   const double expected = std::sqrt(2 * R * (2 * R - a)) / R;
-  CHECK(s.mean_neck_ratio == doctest::Approx(expected).epsilon(1e-12));
-  CHECK(s.mean_coordination == doctest::Approx(2.0 * c.size() / p.size()));
+  CHECK(s.mean_neck_ratio == tms_test::rel(expected).epsilon(1e-12));
+  CHECK(s.mean_coordination == tms_test::rel(2.0 * c.size() / p.size()));
   const auto h = tms::neck_histogram(p, c, 10);
   CHECK(h[static_cast<std::size_t>(expected * 10)] == c.size());
   // Coble-type density: rho_0 / (1 - delta/(2R))^3 for equal spheres
   CHECK(tms::neck_relative_density(0.5, s.mean_neck_ratio_squared) ==
-        doctest::Approx(0.5 / std::pow(1 - (2 * R - a) / (2 * R), 3)).epsilon(1e-12));
+        tms_test::rel(0.5 / std::pow(1 - (2 * R - a) / (2 * R), 3)).epsilon(1e-12));
 }
 
 TEST_CASE("observables: lens volumes and local solid fraction have their closed forms") {
   const double R = 1e-7, pi = std::numbers::pi;
   // cap of height h on each side: lens = 2 pi h^2 (3R - h)/3, h = delta/2
   const double delta = 0.2 * R, hcap = 0.5 * delta;
-  CHECK(tms::lens_volume(R, R, delta) == doctest::Approx(2 * pi * hcap * hcap * (3 * R - hcap) / 3).epsilon(1e-12));
-  CHECK(tms::sphere_intersection_volume(R, 3 * R, 0.5 * R) == doctest::Approx(tms::sphere_volume(R)));
+  CHECK(tms::lens_volume(R, R, delta) == tms_test::rel(2 * pi * hcap * hcap * (3 * R - hcap) / 3).epsilon(1e-12));
+  CHECK(tms::sphere_intersection_volume(R, 3 * R, 0.5 * R) == tms_test::rel(tms::sphere_volume(R)));
   CHECK(tms::sphere_intersection_volume(R, R, 2.5 * R) == 0.0);
   // two overlapping spheres wholly inside a probe: solid = 2 V - lens
   tms::ParticleSet p;
@@ -94,13 +96,13 @@ TEST_CASE("observables: lens volumes and local solid fraction have their closed 
   std::vector<tms_test_obs::Rec> c{{0, 1, 0.2 * R}};
   const double probe = 5 * R;
   CHECK(tms::local_solid_fraction(p, c, {0, 0, 0}, probe) ==
-        doctest::Approx((2 * tms::sphere_volume(R) - tms::lens_volume(R, R, 0.2 * R)) / tms::sphere_volume(probe)).epsilon(1e-12));
-  CHECK(tms::solid_volume(p, c) == doctest::Approx(2 * tms::sphere_volume(R) - tms::lens_volume(R, R, 0.2 * R)));
+        tms_test::rel((2 * tms::sphere_volume(R) - tms::lens_volume(R, R, 0.2 * R)) / tms::sphere_volume(probe)).epsilon(1e-12));
+  CHECK(tms::solid_volume(p, c) == tms_test::rel(2 * tms::sphere_volume(R) - tms::lens_volume(R, R, 0.2 * R)));
   // a big probe in a lattice at touching spacing 2R: the simple cubic fraction pi/6
   tms::ParticleSet q;
   std::vector<tms_test_obs::Rec> cq;
   tms_test_obs::lattice(R, 2 * R, 3e-6, 6e-6, q, cq);
-  CHECK(tms::local_solid_fraction(q, cq, {0, 0, 0}, 2e-6) == doctest::Approx(pi / 6).epsilon(0.01));
+  CHECK(tms::local_solid_fraction(q, cq, {0, 0, 0}, 2e-6) == tms_test::rel(pi / 6).epsilon(0.01));
 }
 
 TEST_CASE("observables: a uniformly scaled sample shrinks and densifies by the scale factor") {
@@ -114,14 +116,14 @@ TEST_CASE("observables: a uniformly scaled sample shrinks and densifies by the s
   for (auto& x : q.position) x = s * x;  // centres scaled about the centroid (the origin), radii kept
   const tms::SampleDimensions d1 = tms::sample_dimensions(q);
   // every averaged centre distance scales by s; the envelope adds one radius
-  CHECK(d1.diameter == doctest::Approx(s * (d0.diameter - 2 * R) + 2 * R).epsilon(1e-12));
-  CHECK(d1.height == doctest::Approx(s * (d0.height - 2 * R) + 2 * R).epsilon(1e-12));
+  CHECK(d1.diameter == tms_test::rel(s * (d0.diameter - 2 * R) + 2 * R).epsilon(1e-12));
+  CHECK(d1.height == tms_test::rel(s * (d0.height - 2 * R) + 2 * R).epsilon(1e-12));
   const double Sr = tms::radial_shrinkage(d0, d1);
-  CHECK(Sr == doctest::Approx((d0.diameter - d1.diameter) / d0.diameter));
-  CHECK(tms::axial_shrinkage(d0, d1) == doctest::Approx((d0.height - d1.height) / d0.height));
+  CHECK(Sr == tms_test::rel((d0.diameter - d1.diameter) / d0.diameter));
+  CHECK(tms::axial_shrinkage(d0, d1) == tms_test::rel((d0.height - d1.height) / d0.height));
   const double rho = tms::bulk_relative_density(0.6, d0.volume, d1.volume);
-  CHECK(rho == doctest::Approx(0.6 / ((1 - Sr) * (1 - Sr) * (1 - tms::axial_shrinkage(d0, d1)))).epsilon(1e-12));
-  CHECK(d0.centre.x == doctest::Approx(0).epsilon(1e-20));
+  CHECK(rho == tms_test::rel(0.6 / ((1 - Sr) * (1 - Sr) * (1 - tms::axial_shrinkage(d0, d1)))).epsilon(1e-12));
+  CHECK(std::abs(d0.centre.x) < 1e-20);
 }
 
 TEST_CASE("observables: probe averages of a known temperature field") {
@@ -134,16 +136,16 @@ TEST_CASE("observables: probe averages of a known temperature field") {
   const double grad = 1e8;
   for (std::size_t i = 0; i < p.size(); ++i) p.temperature[i] = 1000 + grad * p.position[i].x;
   for (double x0 : {0.0, a, -2 * a})
-    CHECK(tms::probe_average(p, p.temperature, {x0, 0, 0}, 3.5e-7) == doctest::Approx(1000 + grad * x0).epsilon(1e-12));
+    CHECK(tms::probe_average(p, p.temperature, {x0, 0, 0}, 3.5e-7) == tms_test::rel(1000 + grad * x0).epsilon(1e-12));
   // the profile: probes along x at mid-height, normalised -1..1, temperatures rising with x
   const tms::SampleDimensions d = tms::sample_dimensions(p);
   const auto prof = tms::radial_profile(p, c, d, 5);
   REQUIRE(prof.size() == 5);
-  CHECK(prof.front().distance == doctest::Approx(-1));
-  CHECK(prof.back().distance == doctest::Approx(1));
-  CHECK(prof[2].temperature == doctest::Approx(1000).epsilon(1e-9));
+  CHECK(prof.front().distance == tms_test::rel(-1));
+  CHECK(prof.back().distance == tms_test::rel(1));
+  CHECK(prof[2].temperature == tms_test::rel(1000).epsilon(1e-9));
   for (std::size_t k = 1; k < 5; ++k) CHECK(prof[k].temperature > prof[k - 1].temperature);
-  CHECK(prof[2].coordination == doctest::Approx(6.0).epsilon(0.2));
+  CHECK(prof[2].coordination == tms_test::rel(6.0).epsilon(0.2));
 }
 
 TEST_CASE("observables: the sample's size is the mean of the k most extreme particles, exactly") {
@@ -184,5 +186,5 @@ TEST_CASE("observables: the sample's size is the mean of the k most extreme part
   CHECK(d.height == mean_of_largest(top, k) + mean_of_largest(bottom, k));
   CHECK(d.diameter == 2.0 * mean_of_largest(ring, tms::extreme_count(ring.size())));
   CHECK(ring.size() > 1000);
-  CHECK(d.diameter == doctest::Approx(2e-5).epsilon(0.02));
+  CHECK(d.diameter == tms_test::rel(2e-5).epsilon(0.02));
 }

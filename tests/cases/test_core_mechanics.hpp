@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -102,11 +104,11 @@ TEST_CASE_TEMPLATE("Hertz: head-on elastic impact matches the closed-form overla
     seen_force = std::max(seen_force, tms::norm(f[1]));
     if (tms::norm(f[1]) > 0) in_contact += cfg.time_step;
   }
-  CHECK(seen_overlap == doctest::Approx(d_max).epsilon(0.01));
-  CHECK(seen_force == doctest::Approx(F_max).epsilon(0.01));
-  CHECK(in_contact == doctest::Approx(t_c).epsilon(0.01));
+  CHECK(seen_overlap == tms_test::rel(d_max).epsilon(0.01));
+  CHECK(seen_force == tms_test::rel(F_max).epsilon(0.01));
+  CHECK(in_contact == tms_test::rel(t_c).epsilon(0.01));
   const auto p = sim.particles();
-  CHECK(p.velocity[1].x - p.velocity[0].x == doctest::Approx(v0).epsilon(0.005));  // elastic: speed returns
+  CHECK(p.velocity[1].x - p.velocity[0].x == tms_test::rel(v0).epsilon(0.005));  // elastic: speed returns
 }
 
 TEST_CASE_TEMPLATE("Hertz: the coefficient of restitution is reproduced", B, TMS_TEST_BACKENDS) {
@@ -123,7 +125,7 @@ TEST_CASE_TEMPLATE("Hertz: the coefficient of restitution is reproduced", B, TMS
     sim.run(3000);
     const auto p = sim.particles();
     const double v_after = p.velocity[1].x - p.velocity[0].x;
-    CHECK(v_after == doctest::Approx(e * v0).epsilon(0.01));
+    CHECK(v_after == tms_test::rel(e * v0).epsilon(0.01));
   }
 }
 
@@ -168,7 +170,7 @@ TEST_CASE_TEMPLATE("Hertz-Mindlin: a pair created overlapped is stress-free (pla
   tms::Simulation<B, tms::HertzMindlin> sim(B{}, ps, tms::HertzMindlin::make(3.8e11, 0.23, 0.1), {}, cfg);
   const auto c0 = sim.contacts();
   REQUIRE(c0.size() == 1);
-  CHECK(c0[0].state.plastic_overlap == doctest::Approx(0.03 * R).epsilon(1e-12));
+  CHECK(c0[0].state.plastic_overlap == tms_test::rel(0.03 * R).epsilon(1e-12));
   sim.run(100);
   const auto p = sim.particles();
   const auto f = tms::to_host(sim.backend(), sim.arrays().force);

@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cmath>
 #include <cstddef>
 #include <numbers>
@@ -65,16 +67,16 @@ TEST_CASE_TEMPLATE("defects: pores remove the particles inside them and about ph
   CHECK(p.size() == g.particles.size() - removed);
   CHECK(p.radius.size() == p.size());
   CHECK(p.flags.size() == p.size());
-  CHECK(rep.removed_volume == doctest::Approx(removed_volume).epsilon(1e-12));
-  CHECK(rep.porosity_added == doctest::Approx(removed_volume / spec.container.volume()).epsilon(1e-12));
+  CHECK(rep.removed_volume == tms_test::rel(removed_volume).epsilon(1e-12));
+  CHECK(rep.porosity_added == tms_test::rel(removed_volume / spec.container.volume()).epsilon(1e-12));
 
   // the removed solid volume is the packing fraction times the pores' volume, within 12 % (the pore
   // surfaces cut particles, which go by their centres: the error shrinks with the pore radius)
   double pore_volume = 0;
   for (const tms::Pore& q : rep.pores) pore_volume += 4.0 / 3.0 * std::numbers::pi * std::pow(q.radius, 3);
-  CHECK(rep.pore_volume == doctest::Approx(pore_volume).epsilon(1e-12));
+  CHECK(rep.pore_volume == tms_test::rel(pore_volume).epsilon(1e-12));
   INFO("removed " << removed << " particles, volume " << removed_volume << " vs phi V_pores " << 0.62 * pore_volume);
-  CHECK(removed_volume == doctest::Approx(0.62 * pore_volume).epsilon(0.12));
+  CHECK(removed_volume == tms_test::rel(0.62 * pore_volume).epsilon(0.12));
 
   // the particles around a pore are flagged, the others not
   std::size_t flagged = 0;

@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -61,12 +63,12 @@ TEST_CASE_TEMPLATE("packing: cylinder green body has the paper's packing fractio
   const tms::ParticleSet& p = g.particles;
   REQUIRE(p.size() == 4000);
   CHECK(g.report.particles == 4000);
-  for (double r : p.radius) REQUIRE(r == doctest::Approx(1.015e-7).epsilon(1e-14));  // scaled by 1.015
+  for (double r : p.radius) REQUIRE(r == tms_test::rel(1.015e-7).epsilon(1e-14));  // scaled by 1.015
 
   // packing fraction after scaling: sum of sphere volumes / cylinder volume, within 0.01 of 0.62
   const double phi = tms_test_green::sphere_volume(p) / g.spec.container.volume();
   CHECK(std::abs(phi - 0.62) < 0.01);
-  CHECK(g.report.packing_fraction == doctest::Approx(phi).epsilon(1e-12));
+  CHECK(g.report.packing_fraction == tms_test::rel(phi).epsilon(1e-12));
 
   // every particle (scaled) inside the cylinder
   CHECK(tms_test_green::all_inside(p, g.spec.container));
@@ -79,7 +81,7 @@ TEST_CASE_TEMPLATE("packing: cylinder green body has the paper's packing fractio
                                    << z.mean_without_rattlers << " (" << z.rattlers << " rattlers)");
   CHECK(z.max_overlap_ratio > 0.0140);
   CHECK(z.max_overlap_ratio < 0.0150);
-  CHECK(g.report.max_overlap_scaled == doctest::Approx(z.max_overlap_ratio).epsilon(1e-9));
+  CHECK(g.report.max_overlap_scaled == tms_test::rel(z.max_overlap_ratio).epsilon(1e-9));
 
   // mean coordination number about 6 (paper): over all particles (rattlers and wall particles
   // included), and without the rattlers (fewer than 2 contacts, removed iteratively)
@@ -90,7 +92,7 @@ TEST_CASE_TEMPLATE("packing: cylinder green body has the paper's packing fractio
   // isotropy: the contact normals have no preferred direction (eigenvalues within 5 % of 1/3)
   const tms::FabricTensor f = tms::fabric_tensor(p);
   INFO("fabric eigenvalues " << f.eigenvalues[0] << " " << f.eigenvalues[1] << " " << f.eigenvalues[2]);
-  CHECK(f.tensor.trace() == doctest::Approx(1.0).epsilon(1e-12));
+  CHECK(f.tensor.trace() == tms_test::rel(1.0).epsilon(1e-12));
   CHECK(f.anisotropy() < 0.05);
   CHECK(f.contacts == z.contacts);
 }
@@ -127,8 +129,8 @@ TEST_CASE_TEMPLATE("packing: the CUDA path and the host path give the same green
     // The start is the same numbers on every backend; the relaxation is a chaotic map, so a GPU's fused
     // multiply-adds may end in another packing: compare what it measures.
     const auto zh = tms::coordination(here.particles), zo = tms::coordination(host.particles);
-    CHECK(zh.mean == doctest::Approx(zo.mean).epsilon(0.03));
-    CHECK(here.report.packing_fraction == doctest::Approx(host.report.packing_fraction).epsilon(1e-12));
+    CHECK(zh.mean == tms_test::rel(zo.mean).epsilon(0.03));
+    CHECK(here.report.packing_fraction == tms_test::rel(host.report.packing_fraction).epsilon(1e-12));
     CHECK(here.report.max_overlap < 1e-4);
   }
 }
@@ -164,7 +166,7 @@ TEST_CASE_TEMPLATE("packing: box and sphere containers, log-normal sizes", B, TM
     for (double v : ln) mean += v / ln.size();
     for (double v : ln) var += (v - mean) * (v - mean) / (ln.size() - 1);
     CHECK(std::abs(ln[ln.size() / 2]) < 0.04);          // median ln(R/R0) = 0 (statistical: ~0.01)
-    CHECK(std::sqrt(var) == doctest::Approx(0.25).epsilon(0.08));
+    CHECK(std::sqrt(var) == tms_test::rel(0.25).epsilon(0.08));
     CHECK(ln.front() >= std::log(0.5) - 1e-12);
     CHECK(ln.back() <= std::log(2.0) + 1e-12);
   }
@@ -200,10 +202,10 @@ TEST_CASE("coordination and fabric: lattices with known answers") {
   CHECK(z.contacts == static_cast<std::size_t>(3 * m * m * (m - 1)));
   CHECK(z.contacts_per_particle[(2 * m + 2) * m + 2] == 6);  // an interior site
   CHECK(z.contacts_per_particle[0] == 3);                    // a corner
-  CHECK(z.max_overlap_ratio == doctest::Approx(0.02 / 1.02));
+  CHECK(z.max_overlap_ratio == tms_test::rel(0.02 / 1.02));
   CHECK(z.rattlers == 0);
   const auto f = tms::fabric_tensor(p);
-  for (double l : f.eigenvalues) CHECK(l == doctest::Approx(1.0 / 3.0).epsilon(1e-12));
+  for (double l : f.eigenvalues) CHECK(l == tms_test::rel(1.0 / 3.0).epsilon(1e-12));
 
   // a chain of 5 touching spheres plus a free one: with min_contacts = 2 the ends are rattlers, then
   // their neighbours, ... the whole chain goes; the free sphere is a rattler too
@@ -212,7 +214,7 @@ TEST_CASE("coordination and fabric: lattices with known answers") {
   chain.add({100, 0, 0}, 1.0);
   const auto zc = tms::coordination(chain);
   CHECK(zc.contacts == 4);
-  CHECK(zc.mean == doctest::Approx(8.0 / 6.0));
+  CHECK(zc.mean == tms_test::rel(8.0 / 6.0));
   CHECK(zc.rattlers == 6);
   CHECK(zc.mean_without_rattlers == 0.0);
   // a ring of 4 (each with 2 contacts) survives min_contacts = 2 but not 3
@@ -222,11 +224,11 @@ TEST_CASE("coordination and fabric: lattices with known answers") {
   ring.add({1.9, 1.9, 0}, 1.0);
   ring.add({0, 1.9, 0}, 1.0);
   CHECK(tms::coordination(ring).rattlers == 0);
-  CHECK(tms::coordination(ring).mean_without_rattlers == doctest::Approx(2.0));
+  CHECK(tms::coordination(ring).mean_without_rattlers == tms_test::rel(2.0));
   CHECK(tms::coordination(ring, 3).rattlers == 4);
   // a uniaxial fabric: all normals along z -> eigenvalues 0, 0, 1
   const auto fz = tms::fabric_tensor(std::vector<tms::Vec3>{{0, 0, 1}, {0, 0, -2}});
-  CHECK(fz.eigenvalues[2] == doctest::Approx(1.0));
-  CHECK(fz.eigenvalues[0] == doctest::Approx(0.0));
-  CHECK(fz.anisotropy() == doctest::Approx(2.0));
+  CHECK(fz.eigenvalues[2] == tms_test::rel(1.0));
+  CHECK(std::abs(fz.eigenvalues[0]) < 1e-5);
+  CHECK(fz.anisotropy() == tms_test::rel(2.0));
 }

@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -87,22 +89,22 @@ TEST_CASE("sintering: Delta_b (eq. 19) equals MODEL.md's 2.69e-34 at 1250 C and 
   const ParhamiMcMeeking::Params p{};
   const double d1250 = ParhamiMcMeeking::diffusion_parameter(p, 1250 + tms_test_sintering::celsius);
   const double d1350 = ParhamiMcMeeking::diffusion_parameter(p, 1350 + tms_test_sintering::celsius);
-  CHECK(d1250 == doctest::Approx(2.69e-34).epsilon(2e-3));  // MODEL.md's three digits
-  CHECK(d1350 == doctest::Approx(2.55e-33).epsilon(2e-3));
+  CHECK(d1250 == tms_test::rel(2.69e-34).epsilon(2e-3));  // MODEL.md's three digits
+  CHECK(d1350 == tms_test::rel(2.55e-33).epsilon(2e-3));
   // the formula itself, with k_B and R_g written out
   const double T = 1623.15;
-  CHECK(d1350 == doctest::Approx(8.47e-30 * 1.3e-8 * std::exp(-4.75e5 / (8.314462618 * T)) / (1.380649e-23 * T))
+  CHECK(d1350 == tms_test::rel(8.47e-30 * 1.3e-8 * std::exp(-4.75e5 / (8.314462618 * T)) / (1.380649e-23 * T))
                      .epsilon(1e-13));
   // Arrhenius: 100 K hotter is ~9.5x faster here; far below T_min it underflows to the floor, not 0
-  CHECK(d1350 / d1250 == doctest::Approx(9.461).epsilon(1e-3));
+  CHECK(d1350 / d1250 == tms_test::rel(9.461).epsilon(1e-3));
   CHECK(ParhamiMcMeeking::diffusion_parameter(p, 300.0) > 0.0);
   // the inverse that the viscosities use: 1 / Delta_b to round-off, finite where Delta_b hits its floor
   for (const double t : {300.0, 1373.15, 1523.15, 1623.15, 2000.0})
     CHECK(ParhamiMcMeeking::inverse_diffusion_parameter(p, t) * ParhamiMcMeeking::diffusion_parameter(p, t) ==
-          doctest::Approx(1.0).epsilon(1e-14));
+          tms_test::rel(1.0).epsilon(1e-14));
   const double cold = ParhamiMcMeeking::inverse_diffusion_parameter(p, 20.0);
   CHECK(std::isfinite(cold));
-  CHECK(cold * ParhamiMcMeeking::diffusion_parameter(p, 20.0) == doctest::Approx(1.0).epsilon(1e-14));
+  CHECK(cold * ParhamiMcMeeking::diffusion_parameter(p, 20.0) == tms_test::rel(1.0).epsilon(1e-14));
 }
 
 TEST_CASE("sintering: forces of eqs. 21-22 in the sign convention of MODEL.md 2") {
@@ -114,22 +116,22 @@ TEST_CASE("sintering: forces of eqs. 21-22 in the sign convention of MODEL.md 2"
   const tms::ContactForce f = ParhamiMcMeeking::eval(p, pair(R, R, delta, T, T, {-1e-9, 2e-9, 0}));
   // equal spheres: R = 2R* = R_i, r_c^2 = 2 R delta; attraction (9/8) pi R gamma_s along -n
   const double attraction = 9.0 / 8.0 * std::numbers::pi * R * 1.1;
-  CHECK(f.force.x == doctest::Approx(-attraction).epsilon(1e-14));
+  CHECK(f.force.x == tms_test::rel(-attraction).epsilon(1e-14));
   CHECK(f.force.y == 0.0);
   CHECK(f.tangential.x == 0.0);  // no torque
   const double rc2 = 2.0 * R * delta;
-  CHECK(f.normal_damping == doctest::Approx(std::numbers::pi * rc2 * rc2 / (8.0 * D)).epsilon(1e-13));
-  CHECK(f.tangential_damping == doctest::Approx(0.01 * std::numbers::pi * R * R * rc2 / (8.0 * D)).epsilon(1e-13));
+  CHECK(f.normal_damping == tms_test::rel(std::numbers::pi * rc2 * rc2 / (8.0 * D)).epsilon(1e-13));
+  CHECK(f.tangential_damping == tms_test::rel(0.01 * std::numbers::pi * R * R * rc2 / (8.0 * D)).epsilon(1e-13));
   // MODEL.md 3.2: about 2.7 s of m*/c_n on a green neck at 1350 C
-  CHECK(pair_mass / f.normal_damping == doctest::Approx(2.69).epsilon(5e-3));
+  CHECK(pair_mass / f.normal_damping == tms_test::rel(2.69).epsilon(5e-3));
   // at rest the pair approaches at v_n = -attraction / c_n, the quasi-static rate alpha gamma Delta/(2 R delta^2)
   CHECK(attraction / f.normal_damping ==
-        doctest::Approx(ParhamiMcMeeking::free_pair_approach_rate(p, R, delta, T)).epsilon(1e-13));
+        tms_test::rel(ParhamiMcMeeking::free_pair_approach_rate(p, R, delta, T)).epsilon(1e-13));
   // unequal spheres: R = 2 R*, r_c^2 = 4 R* delta
   const double Ri = R, Rj = 2 * R, Rs = Ri * Rj / (Ri + Rj);
   const tms::ContactForce u = ParhamiMcMeeking::eval(p, pair(Ri, Rj, delta, T - 20, T + 20));
-  CHECK(u.force.x == doctest::Approx(-9.0 / 8.0 * std::numbers::pi * 2 * Rs * 1.1).epsilon(1e-14));
-  CHECK(u.normal_damping == doctest::Approx(std::numbers::pi * std::pow(4 * Rs * delta, 2) / (8.0 * D)).epsilon(1e-3));
+  CHECK(u.force.x == tms_test::rel(-9.0 / 8.0 * std::numbers::pi * 2 * Rs * 1.1).epsilon(1e-14));
+  CHECK(u.normal_damping == tms_test::rel(std::numbers::pi * std::pow(4 * Rs * delta, 2) / (8.0 * D)).epsilon(1e-3));
   // nothing at or beyond separation
   const tms::ContactForce none = ParhamiMcMeeking::eval(p, pair(R, R, -1e-10, T, T));
   CHECK(none.force.x == 0.0);
@@ -142,11 +144,11 @@ TEST_CASE("sintering: repulsion about delta_max = (0.8 R)^2 / (4 R*) (eqs. 17-18
   const tms::HertzMindlin::Params hm = tms::HertzMindlin::make(3.8e11, 0.23, 0.1);
   const HertzRepulsion::Params p = HertzRepulsion::make(hm);
   const double R = radius, T = 1623.15;
-  CHECK(HertzRepulsion::max_overlap(p, pair(R, R, 0.1 * R, T, T)) == doctest::Approx(0.32 * R).epsilon(1e-14));
-  CHECK(HertzRepulsion::max_overlap(p, pair(R, 3 * R, 0.1 * R, T, T)) == doctest::Approx(0.64 * 0.75 * R).epsilon(1e-14));
+  CHECK(HertzRepulsion::max_overlap(p, pair(R, R, 0.1 * R, T, T)) == tms_test::rel(0.32 * R).epsilon(1e-14));
+  CHECK(HertzRepulsion::max_overlap(p, pair(R, 3 * R, 0.1 * R, T, T)) == tms_test::rel(0.64 * 0.75 * R).epsilon(1e-14));
   // at delta_max the neck is r_c/R = 0.8
   const tms::ContactGeometry at_max = pair(R, R, 0.32 * R, T, T);
-  CHECK(at_max.neck_radius() / at_max.pair_radius() == doctest::Approx(0.8).epsilon(1e-14));
+  CHECK(at_max.neck_radius() / at_max.pair_radius() == tms_test::rel(0.8).epsilon(1e-14));
   CHECK(HertzRepulsion::eval(p, at_max).force.x == 0.0);
   CHECK(HertzRepulsion::eval(p, pair(R, R, 0.2 * R, T, T, {-1, 0, 0})).force.x == 0.0);
   // beyond: 2/3 S_n (delta - delta_max), S_n = 2 E* sqrt(R* delta), damping as A.3 on v_n
@@ -154,17 +156,17 @@ TEST_CASE("sintering: repulsion about delta_max = (0.8 R)^2 / (4 R*) (eqs. 17-18
   const double Sn = 2.0 * hm.effective_youngs_modulus * std::sqrt(0.5 * R * delta);
   const tms::ContactForce f = HertzRepulsion::eval(p, pair(R, R, delta, T, T, {vn, 0, 0}));
   CHECK(f.force.x ==
-        doctest::Approx(2.0 / 3.0 * Sn * 0.01 * R - hm.damping_factor * std::sqrt(Sn * pair_mass) * vn).epsilon(1e-13));
+        tms_test::rel(2.0 / 3.0 * Sn * 0.01 * R - hm.damping_factor * std::sqrt(Sn * pair_mass) * vn).epsilon(1e-13));
   CHECK(f.normal_damping == 0.0);
   CHECK(f.tangential.x == 0.0);
   // the plain-Hertz option takes S_n from delta - delta_max
   HertzRepulsion::Params q = p;
   q.stiffness_from_whole_overlap = false;
   const double Sq = 2.0 * hm.effective_youngs_modulus * std::sqrt(0.5 * R * 0.01 * R);
-  CHECK(HertzRepulsion::eval(q, pair(R, R, delta, T, T)).force.x == doctest::Approx(2.0 / 3.0 * Sq * 0.01 * R).epsilon(1e-13));
+  CHECK(HertzRepulsion::eval(q, pair(R, R, delta, T, T)).force.x == tms_test::rel(2.0 / 3.0 * Sq * 0.01 * R).epsilon(1e-13));
   // the stop criterion is a parameter (MUSEN today: 0.746)
   q.max_neck_ratio = 0.746;
-  CHECK(HertzRepulsion::max_overlap(q, at_max) == doctest::Approx(0.746 * 0.746 * 0.5 * R).epsilon(1e-14));
+  CHECK(HertzRepulsion::max_overlap(q, at_max) == tms_test::rel(0.746 * 0.746 * 0.5 * R).epsilon(1e-14));
   q.max_neck_ratio = 0;
   CHECK_THROWS_WITH_AS(tms::validate(q), doctest::Contains("max_neck_ratio"), std::invalid_argument);
 }
@@ -244,7 +246,7 @@ TEST_CASE("sintering: state changes of MODEL.md 3.2 (relax on entering, track, H
   g.overlap = 0.101 * R;
   const tms::ContactForce loaded = Tms::eval(p, g, s);
   const double Sn = 2.0 * p.elastic.effective_youngs_modulus * std::sqrt(0.5 * R * g.overlap);
-  CHECK(loaded.force.x == doctest::Approx(2.0 / 3.0 * Sn * 0.001 * R).epsilon(1e-12));
+  CHECK(loaded.force.x == tms_test::rel(2.0 / 3.0 * Sn * 0.001 * R).epsilon(1e-12));
   CHECK(s.elastic.plastic_overlap == 0.1 * R);
 }
 
@@ -258,7 +260,7 @@ TEST_CASE("sintering: beyond delta_max the sintering force keeps acting and the 
   const tms::ContactForce f = Tms::eval(p, g, s);
   CHECK(s.regime == tms::Regime::sintering_repulsion);
   const tms::ContactForce a = tms::ParhamiMcMeeking::eval(p.sintering, g), b = tms::HertzRepulsion::eval(p.repulsion, g);
-  CHECK(f.force.x == doctest::Approx(a.force.x + b.force.x).epsilon(1e-14));
+  CHECK(f.force.x == tms_test::rel(a.force.x + b.force.x).epsilon(1e-14));
   CHECK(f.normal_damping == a.normal_damping);
   CHECK(f.tangential_damping == a.tangential_damping);
   // the force is continuous across delta_max: no on/off jump
@@ -276,7 +278,7 @@ TEST_CASE("sintering: beyond delta_max the sintering force keeps acting and the 
     x = attraction / (2.0 / 3.0 * 2.0 * p.elastic.effective_youngs_modulus * std::sqrt(0.5 * R * (dmax + x)));
   g.overlap = dmax + x;
   CHECK(std::fabs(Tms::eval(p, g, s).force.x) < 1e-9 * attraction);
-  CHECK(x / R == doctest::Approx(3.58e-4).epsilon(5e-3));
+  CHECK(x / R == tms_test::rel(3.58e-4).epsilon(5e-3));
 }
 
 TEST_CASE("sintering: the TMS law is composed of replaceable policies") {
@@ -300,7 +302,7 @@ TEST_CASE("sintering: the TMS law is composed of replaceable policies") {
   const double R = radius;
   tms::ContactGeometry g = pair(R, R, 0.1 * R, 1300, 1300);
   Custom::State s = Custom::initial_state(p, g, false);
-  CHECK(Custom::eval(p, g, s).force.x == doctest::Approx(5.0 * 0.1 * R));  // cold: StickyElastic
+  CHECK(Custom::eval(p, g, s).force.x == tms_test::rel(5.0 * 0.1 * R));  // cold: StickyElastic
   CHECK(s.elastic.relaxed == 0);
   g.temperature_i = g.temperature_j = 1400;
   CHECK(Custom::eval(p, g, s).force.x == -2.0);  // hot: ConstantPull, elastic relaxed by its own relax()
@@ -309,7 +311,7 @@ TEST_CASE("sintering: the TMS law is composed of replaceable policies") {
   g.overlap = 0.4 * R;  // beyond delta_max: the stock repulsion on top
   const double rep = tms::HertzRepulsion::eval(p.repulsion, g).force.x;
   CHECK(rep > 0.0);
-  CHECK(Custom::eval(p, g, s).force.x == doctest::Approx(-2.0 + rep));
+  CHECK(Custom::eval(p, g, s).force.x == tms_test::rel(-2.0 + rep));
 }
 
 TEST_CASE("sintering: time-scale report (MODEL.md 3.2 numbers) and refusal of unstable steps") {
@@ -323,22 +325,22 @@ TEST_CASE("sintering: time-scale report (MODEL.md 3.2 numbers) and refusal of un
   in.green_overlap = 0.0297 * radius;
   in.thermal_limit = 6e-3;
   const tms::TimeScaleReport r = tms::time_scales(law, in);
-  CHECK(r.effective_mass == doctest::Approx(pair_mass).epsilon(1e-9));
-  CHECK(r.viscous_relaxation_green == doctest::Approx(2.7).epsilon(0.01));                  // "about 2.7 s"
-  CHECK(r.viscous_relaxation_max_neck == doctest::Approx(23e-3).epsilon(0.01));            // paper: 23 ms
-  CHECK(r.viscous_relaxation_minimum_temperature == doctest::Approx(4.5e-5).epsilon(0.01)); // at 1100 C
-  CHECK(r.time_to_max_overlap == doctest::Approx(184).epsilon(0.005));                     // "about 184 s"
-  CHECK(r.henrich_mass_scale_limit == doctest::Approx(8e15).epsilon(0.03));                // "about 8e15"
+  CHECK(r.effective_mass == tms_test::rel(pair_mass).epsilon(1e-9));
+  CHECK(r.viscous_relaxation_green == tms_test::rel(2.7).epsilon(0.01));                  // "about 2.7 s"
+  CHECK(r.viscous_relaxation_max_neck == tms_test::rel(23e-3).epsilon(0.01));            // paper: 23 ms
+  CHECK(r.viscous_relaxation_minimum_temperature == tms_test::rel(4.5e-5).epsilon(0.01)); // at 1100 C
+  CHECK(r.time_to_max_overlap == tms_test::rel(184).epsilon(0.005));                     // "about 184 s"
+  CHECK(r.henrich_mass_scale_limit == tms_test::rel(8e15).epsilon(0.03));                // "about 8e15"
   CHECK_FALSE(r.henrich_satisfied);
   CHECK(r.inertia_negligible);  // a lag of 2.7 s in 184 s
   const double Sn = 2.0 * law.elastic.effective_youngs_modulus * std::sqrt(0.5 * radius * 0.32 * radius);
-  CHECK(r.contact_period == doctest::Approx(std::numbers::pi * std::sqrt(r.effective_mass / Sn)).epsilon(1e-12));
+  CHECK(r.contact_period == tms_test::rel(std::numbers::pi * std::sqrt(r.effective_mass / Sn)).epsilon(1e-12));
   CHECK(r.elastic_step_limit > 10 * in.time_step);
   for (const char* key : {"Hertz contact period", "viscous relaxation", "thermal limit", "time step", "inertia", "Henrich"})
     CHECK(r.text.find(key) != std::string::npos);
   in.temperature = 1250 + celsius;
-  CHECK(tms::time_scales(law, in).time_to_max_overlap == doctest::Approx(1740).epsilon(0.005));  // "1740 s"
-  CHECK(tms::time_scales(law, in).viscous_relaxation_max_neck == doctest::Approx(2.5e-3).epsilon(0.03));
+  CHECK(tms::time_scales(law, in).time_to_max_overlap == tms_test::rel(1740).epsilon(0.005));  // "1740 s"
+  CHECK(tms::time_scales(law, in).viscous_relaxation_max_neck == tms_test::rel(2.5e-3).epsilon(0.03));
 
   // refusals name the limit and carry the report
   tms::TimeScaleInput bad = in;

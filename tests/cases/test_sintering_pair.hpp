@@ -5,6 +5,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -105,7 +107,7 @@ void check_free_pair(double T, double dt, double lag) {
   INFO("worst relative deviation from the delta^3 law: " << worst << " at t = " << worst_t << " s");
   CHECK(compared > 100);
   CHECK(worst < 0.02);
-  CHECK(sim.time() == doctest::Approx(t_max).epsilon(0.02));  // reaches delta_max when the law says
+  CHECK(sim.time() == tms_test::rel(t_max).epsilon(0.02));  // reaches delta_max when the law says
 
   // settling beyond delta_max: overdamped (c_n >> 2 sqrt(k m*)), so it creeps in without overshoot,
   // with time constant tau = c_n / k, k = 2/3 S_n (0.62 s at 1350 C, 5.8 s at 1250 C)
@@ -130,7 +132,7 @@ void check_free_pair(double T, double dt, double lag) {
   }
   const double delta = pair_overlap(sim.particles());
   INFO("settled at (delta - delta_max)/R = " << (delta - dmax) / R << ", balance " << x / R);
-  CHECK(delta - dmax == doctest::Approx(x).epsilon(0.01));
+  CHECK(delta - dmax == tms_test::rel(x).epsilon(0.01));
   CHECK((max_delta - min_delta) < 0.01 * x);  // at rest, not oscillating about the balance
   CHECK(flips <= 1);
   CHECK(max_force < attraction);              // net explicit force bounded by the attraction
@@ -168,13 +170,13 @@ TEST_CASE_TEMPLATE("sintering: the tangential viscosity damps relative sliding a
   const double D = tms::ParhamiMcMeeking::diffusion_parameter(law.sintering, T);
   const double c_t = tms::ParhamiMcMeeking::tangential_viscosity(law.sintering, R, std::sqrt(2 * R * delta), D);
   const double m_eff = 0.5 * 1.8e19 * 3950 * 4.0 / 3.0 * std::numbers::pi * R * R * R;  // m*
-  REQUIRE(m_eff / c_t == doctest::Approx(1.69).epsilon(0.01));  // relaxation time [s]
+  REQUIRE(m_eff / c_t == tms_test::rel(1.69).epsilon(0.01));  // relaxation time [s]
   for (int k = 1; k <= 20; ++k) {
     sim.run(100);
     const tms::ParticleSet p = sim.particles();
     const double u = p.velocity[1].y - p.velocity[0].y;
-    CHECK(u / u0 == doctest::Approx(std::exp(-c_t * sim.time() / m_eff)).epsilon(1e-3));
-    CHECK(0.5 * (p.velocity[0].y + p.velocity[1].y) == doctest::Approx(0.5 * u0).epsilon(1e-12));  // momentum
+    CHECK(u / u0 == tms_test::rel(std::exp(-c_t * sim.time() / m_eff)).epsilon(1e-3));
+    CHECK(0.5 * (p.velocity[0].y + p.velocity[1].y) == tms_test::rel(0.5 * u0).epsilon(1e-12));  // momentum
     CHECK(p.angular_velocity[0].z == 0.0);  // no torque from the sintering law
   }
 }
@@ -232,7 +234,7 @@ TEST_CASE_TEMPLATE("sintering: heating one particle across T_min switches the re
     CHECK(c[0].state.regime == (T_bar >= Tmin ? tms::Regime::sintering : tms::Regime::elastic));
     if (c[0].state.regime == tms::Regime::sintering && switched_at < 0) {
       switched_at = k;
-      CHECK(c[0].state.elastic.plastic_overlap == doctest::Approx(pair_overlap(before)).epsilon(1e-9));
+      CHECK(c[0].state.elastic.plastic_overlap == tms_test::rel(pair_overlap(before)).epsilon(1e-9));
     }
   }
   CHECK(switched_at == 26);  // the 27th step sees T_i = T_min + 10.5 K, T_bar = T_min + 0.25 K
@@ -245,8 +247,8 @@ TEST_CASE_TEMPLATE("sintering: the time-scale report of a running simulation, an
   const double R = radius, T = 1350 + celsius;
   tms::Simulation<B, Law> sim(B{}, two_spheres(R, 0.0297 * R, T, T), Law::make(), {}, model_config());
   const tms::TimeScaleReport r = tms::time_scales_of(sim, T);
-  CHECK(r.viscous_relaxation_green == doctest::Approx(2.695).epsilon(1e-3));  // from the contact's overlap
-  CHECK(r.time_to_max_overlap == doctest::Approx(184).epsilon(0.005));
+  CHECK(r.viscous_relaxation_green == tms_test::rel(2.695).epsilon(1e-3));  // from the contact's overlap
+  CHECK(r.time_to_max_overlap == tms_test::rel(184).epsilon(0.005));
   CHECK(r.thermal_limit == 0.0);  // NoHeat: not given
   CHECK(r.time_step == 1e-3);
   tms::Simulation<B, Law> coarse(B{}, two_spheres(R, 0.0297 * R, T, T), Law::make(), {}, model_config(0.05));

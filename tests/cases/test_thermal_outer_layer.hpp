@@ -4,6 +4,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -39,7 +41,7 @@ TEST_CASE("outer layer: N_outer = A_sample / (pi R0^2), shares follow the areas,
   SUBCASE("the paper's count: 72,600 for the 22 um cylinder with R0 = 0.1 um") {
     const tms::Cylinder paper{{0, 0, 11e-6}, 11e-6, 22e-6};
     CHECK(tms::outer_layer_count(paper, 0.1e-6) == 72600);
-    CHECK(paper.side_area() / paper.surface_area() == doctest::Approx(2.0 / 3.0));
+    CHECK(paper.side_area() / paper.surface_area() == tms_test::rel(2.0 / 3.0));
   }
   SUBCASE("random packings: height = diameter (2/3 side) and a flat disc") {
     for (double height_over_radius : {2.0, 0.8}) {
@@ -48,8 +50,8 @@ TEST_CASE("outer layer: N_outer = A_sample / (pi R0^2), shares follow the areas,
       auto p = tms_test_thermal::random_cylinder(20000, rc, h, R);
       p.flags[7] = tms::flag::outer | tms::flag::fixed;  // stale outer flag: must be cleared if not chosen
       const tms::Cylinder cyl = tms::bounding_cylinder(p);
-      CHECK(cyl.radius == doctest::Approx(rc).epsilon(1e-2));
-      CHECK(cyl.centre.z == doctest::Approx(0.5 * h).epsilon(1e-2));
+      CHECK(cyl.radius == tms_test::rel(rc).epsilon(1e-2));
+      CHECK(cyl.centre.z == tms_test::rel(0.5 * h).epsilon(1e-2));
       const auto rep = tms::mark_outer_layer(p, cyl, R0);
 
       const std::size_t expected = tms::outer_layer_count(cyl, R0);
@@ -84,7 +86,7 @@ TEST_CASE("outer layer: N_outer = A_sample / (pi R0^2), shares follow the areas,
         mismatched += ((p.flags[i] & tms::flag::outer) != 0) != (axis[i] >= axis_cut || plane[i] >= plane_cut);
       CHECK(mismatched == 0);
       const double side_thickness = cyl.radius - axis_cut, base_thickness = 0.5 * cyl.height - plane_cut;
-      CHECK(side_thickness == doctest::Approx(base_thickness).epsilon(0.15));
+      CHECK(side_thickness == tms_test::rel(base_thickness).epsilon(0.15));
     }
   }
   SUBCASE("validation") {

@@ -6,6 +6,8 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -86,17 +88,17 @@ TEST_CASE_TEMPLATE("heat: two spheres in contact relax as exp(-H (1/C_1 + 1/C_2)
   h.template mechanism<tms::Conduction>().length_scaling = S.length_scaling;
   const double dt = 0.01 / lambda;
   HeatOnly<B, tms::Conduction> sim(backend, p, {}, h, config(dt));
-  CHECK(sim.max_stable_heat_step() == doctest::Approx(std::min(C1, C2) / H).epsilon(1e-12));
+  CHECK(sim.max_stable_heat_step() == tms_test::rel(std::min(C1, C2) / H).epsilon(1e-12));
 
   const double mean0 = (C1 * 400.0 + C2 * 300.0) / (C1 + C2);
   const double content0 = sim.total_heat_content();
-  CHECK(content0 == doctest::Approx(C1 * 400.0 + C2 * 300.0).epsilon(1e-12));
+  CHECK(content0 == tms_test::rel(C1 * 400.0 + C2 * 300.0).epsilon(1e-12));
   for (int chunk = 1; chunk <= 4; ++chunk) {
     sim.run(50);
     const auto q = sim.particles();
     const double dT = q.temperature[0] - q.temperature[1], n = 50.0 * chunk;
-    CHECK(dT == doctest::Approx(100.0 * std::pow(1.0 - lambda * dt, n)).epsilon(1e-10));  // explicit Euler, exactly
-    CHECK(dT == doctest::Approx(100.0 * std::exp(-lambda * sim.time())).epsilon(0.012));  // the continuous law
+    CHECK(dT == tms_test::rel(100.0 * std::pow(1.0 - lambda * dt, n)).epsilon(1e-10));  // explicit Euler, exactly
+    CHECK(dT == tms_test::rel(100.0 * std::exp(-lambda * sim.time())).epsilon(0.012));  // the continuous law
     const double mean = (C1 * q.temperature[0] + C2 * q.temperature[1]) / (C1 + C2);
     CHECK(std::abs(mean - mean0) < 1e-12 * mean0);
     CHECK(std::abs(sim.total_heat_content() - content0) < 1e-13 * content0);
@@ -117,7 +119,7 @@ TEST_CASE_TEMPLATE("heat: a chain of N spheres with insulated ends decays at (2H
   h.template mechanism<tms::Conduction>().length_scaling = S_l;
   const double dt = 0.05 * C / H;  // lambda_1 dt = 0.005
   HeatOnly<B, tms::Conduction> sim(backend, p, {}, h, config(dt));
-  CHECK(sim.max_stable_heat_step() == doctest::Approx(C / (2 * H)).epsilon(1e-12));
+  CHECK(sim.max_stable_heat_step() == tms_test::rel(C / (2 * H)).epsilon(1e-12));
 
   // after t = 2/lambda_1 the higher odd modes (lambda_3 = 8.4 lambda_1) are gone from T_0 - T_{N-1}
   const auto end_difference = [&sim]() {
@@ -130,16 +132,16 @@ TEST_CASE_TEMPLATE("heat: a chain of N spheres with insulated ends decays at (2H
   sim.run(steps);
   const double t2 = sim.time(), d2 = end_difference();
   const double rate = std::log(d1 / d2) / (t2 - t1);
-  CHECK(rate == doctest::Approx(-std::log(1.0 - lambda1 * dt) / dt).epsilon(1e-5));  // the discrete mode
-  CHECK(rate == doctest::Approx(lambda1).epsilon(0.005));                           // the continuous one
+  CHECK(rate == tms_test::rel(-std::log(1.0 - lambda1 * dt) / dt).epsilon(1e-5));  // the discrete mode
+  CHECK(rate == tms_test::rel(lambda1).epsilon(0.005));                           // the continuous one
   // the slowest mode's shape: cos(pi (i + 1/2) / N) about the mean
   const auto q = sim.particles();
   double mean = 0;
   for (double T : q.temperature) mean += T / N;
-  CHECK(mean == doctest::Approx(400.0).epsilon(1e-13));
+  CHECK(mean == tms_test::rel(400.0).epsilon(1e-13));
   for (int i = 0; i < N; ++i)
     CHECK((q.temperature[i] - mean) / (q.temperature[0] - mean) ==
-          doctest::Approx(std::cos(pi * (i + 0.5) / N) / std::cos(pi * 0.5 / N)).epsilon(1e-4));
+          tms_test::rel(std::cos(pi * (i + 0.5) / N) / std::cos(pi * 0.5 / N)).epsilon(1e-4));
 }
 
 TEST_CASE_TEMPLATE("heat: conduction alone conserves the total heat to round-off on a random packing", B,
@@ -208,9 +210,9 @@ TEST_CASE_TEMPLATE("heat: an outer sphere heated by radiation alone follows the 
     sim.run(500);
     const auto q = sim.particles();
     CHECK(q.temperature[1] == T0);
-    CHECK(t_of(q.temperature[0]) - t_of(T0) == doctest::Approx(sim.time()).epsilon(2e-3));
+    CHECK(t_of(q.temperature[0]) - t_of(T0) == tms_test::rel(sim.time()).epsilon(2e-3));
   }
-  CHECK(sim.particles().temperature[0] == doctest::Approx(0.9 * T_env).epsilon(2e-3));
+  CHECK(sim.particles().temperature[0] == tms_test::rel(0.9 * T_env).epsilon(2e-3));
 }
 
 TEST_CASE_TEMPLATE("heat: convection alone is exponential, and follows a furnace ramp", B, TMS_TEST_BACKENDS) {
@@ -230,8 +232,8 @@ TEST_CASE_TEMPLATE("heat: convection alone is exponential, and follows a furnace
     for (int chunk = 1; chunk <= 3; ++chunk) {
       sim.run(400);
       const double T = sim.particles().temperature[0];
-      CHECK(T_env - T == doctest::Approx((T_env - T0) * std::pow(1 - k * dt, 400.0 * chunk)).epsilon(1e-10));
-      CHECK(T_env - T == doctest::Approx((T_env - T0) * std::exp(-k * sim.time())).epsilon(0.003));
+      CHECK(T_env - T == tms_test::rel((T_env - T0) * std::pow(1 - k * dt, 400.0 * chunk)).epsilon(1e-10));
+      CHECK(T_env - T == tms_test::rel((T_env - T0) * std::exp(-k * sim.time())).epsilon(0.003));
     }
   }
   SUBCASE("ramp at beta: T = T_0 + beta t - beta tau (1 - exp(-t / tau)), from a FurnaceProgram") {
@@ -241,9 +243,9 @@ TEST_CASE_TEMPLATE("heat: convection alone is exponential, and follows a furnace
     sim.set_environment([furnace](double t) { return furnace.temperature(t); });
     sim.run(1000);  // t = 2 tau, still ramping
     const double t = sim.time(), T = sim.particles().temperature[0];
-    CHECK(sim.environment_temperature() == doctest::Approx(furnace.temperature(t - dt)));
-    CHECK(T == doctest::Approx(T0 + beta * t - beta * tau * (1 - std::exp(-t / tau))).epsilon(1e-3));
-    CHECK(furnace.temperature(t) - T == doctest::Approx(beta * tau * (1 - std::exp(-t / tau))).epsilon(0.01));
+    CHECK(sim.environment_temperature() == tms_test::rel(furnace.temperature(t - dt)));
+    CHECK(T == tms_test::rel(T0 + beta * t - beta * tau * (1 - std::exp(-t / tau))).epsilon(1e-3));
+    CHECK(furnace.temperature(t) - T == tms_test::rel(beta * tau * (1 - std::exp(-t / tau))).epsilon(0.01));
   }
 }
 
@@ -260,7 +262,7 @@ TEST_CASE_TEMPLATE("heat: the stability check refuses a too-large step and names
   const double limit = C / (2 * H);  // the middle sphere has two contacts
   {
     HeatOnly<B, tms::Conduction> sim(backend, p, {}, h, config(0.5 * limit));
-    CHECK(sim.max_stable_heat_step() == doctest::Approx(limit).epsilon(1e-12));
+    CHECK(sim.max_stable_heat_step() == tms_test::rel(limit).epsilon(1e-12));
   }
   CHECK_THROWS_AS((HeatOnly<B, tms::Conduction>(backend, p, {}, h, config(1.01 * limit))), tms::InstabilityError);
   try {
@@ -329,7 +331,7 @@ TEST_CASE_TEMPLATE("heat: similarity scaling, two cylinders of different size fo
       for (std::size_t i : centre) T += q.temperature[i] / centre.size();
       curve.push_back((T - T0) / (T_env - T0));
     }
-    CHECK(sim.time() == doctest::Approx(t_end).epsilon(1e-9));
+    CHECK(sim.time() == tms_test::rel(t_end).epsilon(1e-9));
     return curve;
   };
   const std::vector<double> small = run(16), large = run(20);
