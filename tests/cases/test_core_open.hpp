@@ -71,6 +71,8 @@ struct GapConduction {
 // A bonded linear spring about the overlap the pair started at (no tangential force) and a viscous
 // rolling couple on the relative spin perpendicular to n: M_j = -c_r (w_j - w_i)_perp, M_i = -M_j.
 struct SpringWithRollingDamping {
+  using pair_fields = tms::FieldList<tms::field::AngularVelocity>;  // the spins, beside the geometry
+  using Geometry = tms::ContactGeometryWith<tms::field::AngularVelocity>;
   struct Params {
     double stiffness = 0;        // [N/m]
     double rolling_damping = 0;  // c_r [N m s]
@@ -78,11 +80,11 @@ struct SpringWithRollingDamping {
   struct State {
     double rest_overlap = 0;
   };
-  static TMS_HD State initial_state(const Params&, const tms::ContactGeometry& g, bool) { return {g.overlap}; }
-  static TMS_HD tms::ContactForceCouple eval(const Params& p, const tms::ContactGeometry& g, State& s) {
+  static TMS_HD State initial_state(const Params&, const Geometry& g, bool) { return {g.overlap}; }
+  static TMS_HD tms::ContactForceCouple eval(const Params& p, const Geometry& g, State& s) {
     tms::ContactForceCouple f;
     f.force = p.stiffness * (g.overlap - s.rest_overlap) * g.normal;
-    const tms::Vec3 dw = g.angular_velocity_j - g.angular_velocity_i;
+    const tms::Vec3 dw = g.field_j<tms::field::AngularVelocity>() - g.field_i<tms::field::AngularVelocity>();
     f.couple = -p.rolling_damping * (dw - tms::dot(dw, g.normal) * g.normal);
     return f;
   }

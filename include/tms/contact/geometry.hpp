@@ -25,7 +25,6 @@ struct ContactGeometry {
   double effective_mass = 0;    // m* from the mechanical masses [kg] (A.8)
   Vec3 relative_velocity;       // v_j - v_i, translational [m/s]
   Vec3 contact_velocity;        // v_j - v_i + w_j x (-a_j n) - w_i x (a_i n), a = R - delta/2 [m/s]
-  Vec3 angular_velocity_i, angular_velocity_j;  // w_i, w_j [rad/s] (rolling and twisting laws)
   double temperature_i = 0, temperature_j = 0;  // [K]
   double conductivity_i = 0, conductivity_j = 0;  // kappa(T_i), kappa(T_j) [W/(m K)]
   double dt = 0;                // time step [s]
@@ -45,10 +44,11 @@ struct ContactGeometry {
   TMS_HD TMS_INLINE Vec3 tangential_part(const Vec3& v) const { return v - dot(v, normal) * normal; }
 };
 
-// The geometry of a law that reads per-particle fields of its own (user fields, tms/core/fields.hpp):
-// the law declares `using pair_fields = tms::FieldList<GrainSize>;` and its eval takes a
-// ContactGeometryWith<GrainSize>, whose field_i<GrainSize>() and field_j<GrainSize>() are the two
-// particles' values (loaded only for such laws).
+// The geometry of a law that reads more per-particle fields (tms/core/fields.hpp): a user field, or a
+// core field the geometry does not carry (the spins tms::field::AngularVelocity, for rolling and
+// twisting resistance). The law declares `using pair_fields = tms::FieldList<GrainSize>;` and its eval
+// takes a ContactGeometryWith<GrainSize>, whose field_i<GrainSize>() and field_j<GrainSize>() are the
+// two particles' values (loaded only for such laws, so that no other law pays for them).
 template <class F>
 struct PairFieldValues {
   typename F::value_type i{}, j{};

@@ -177,10 +177,8 @@ struct StepPhysics {
     // Lever arms to the contact point, R - delta/2 (their sum is the distance, so torques conserve
     // angular momentum exactly; MODEL.md 2 writes R_i, R_j, which differs by O(delta/R)).
     const double half = 0.5 * g.overlap;
-    g.angular_velocity_i = p.angular_velocity[i];
-    g.angular_velocity_j = p.angular_velocity[j];
-    g.contact_velocity = g.relative_velocity + cross(g.angular_velocity_j, -(g.radius_j - half) * g.normal) -
-                         cross(g.angular_velocity_i, (g.radius_i - half) * g.normal);
+    g.contact_velocity = g.relative_velocity + cross(p.angular_velocity[j], -(g.radius_j - half) * g.normal) -
+                         cross(p.angular_velocity[i], (g.radius_i - half) * g.normal);
     g.temperature_i = p.temperature[i];
     g.temperature_j = p.temperature[j];
     g.conductivity_i = p.conductivity[i];
@@ -215,7 +213,8 @@ struct StepPhysics {
   static TMS_HD TMS_INLINE unsigned char evaluate_pair(const Constants& c, const View& p, int i, int j, bool active,
                                                        state_type& s, PairAction& a) {
     geometry_type g;
-    pair_overlap</*SkipOpen=*/true>(p, i, j, g, c.reach());
+    if constexpr (gapped) pair_overlap</*SkipOpen=*/true>(p, i, j, g, c.reach());
+    else pair_overlap</*SkipOpen=*/true>(p, i, j, g);
     return evaluate_overlapping(c, p, i, j, active, s, a, g);
   }
   // The same with g's overlap part (pair_overlap, open pairs skipped or not) already filled in.
