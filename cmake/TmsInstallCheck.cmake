@@ -1,7 +1,9 @@
 # Run by ctest (test tms_install_consumer): installs this build into a fresh prefix, then configures,
 # builds and runs tests/install as an outside project would, with only that prefix to find tms in:
 # tms_consumer (no optional component), and, for each optional component this build has, the program
-# that asks for it (tms_consumer_benchmark on a packed bed written here, tms_consumer_toml).
+# that asks for it (tms_consumer_benchmark on a packed bed written here, tms_consumer_toml); then, if
+# TMS_EXAMPLE_SOURCE_DIR is given, examples/custom_model as a project of its own (a model composed
+# outside the library, and its benchmark where the component benchmark is there).
 # Inputs (-D): TMS_BUILD_DIR, TMS_CONSUMER_SOURCE_DIR, TMS_WORK_DIR, TMS_CONFIG, TMS_GENERATOR,
 # TMS_CXX_COMPILER, TMS_CXX_LAUNCHER (may be empty), TMS_COMPONENTS (comma-separated: benchmark, toml;
 # may be empty).
@@ -101,4 +103,20 @@ if("benchmark" IN_LIST _components)
 endif()
 if("toml" IN_LIST _components)
   tms_run(tms_consumer_toml "read back.*refused with the key named")
+endif()
+
+# examples/custom_model, configured and built as its own project against the same prefix.
+if(TMS_EXAMPLE_SOURCE_DIR)
+  set(_build "${TMS_WORK_DIR}/custom_model")
+  file(REMOVE_RECURSE "${_build}")
+  tms_step("configure examples/custom_model"
+    "${CMAKE_COMMAND}" -S "${TMS_EXAMPLE_SOURCE_DIR}" -B "${_build}" -G "${TMS_GENERATOR}"
+    "-DCMAKE_BUILD_TYPE=${TMS_CONFIG}" "-DCMAKE_CXX_COMPILER=${TMS_CXX_COMPILER}" ${_launcher}
+    "-DCMAKE_PREFIX_PATH=${_prefix}" -DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF)
+  tms_step("build examples/custom_model" "${CMAKE_COMMAND}" --build "${_build}" --config "${TMS_CONFIG}" --parallel ${_jobs})
+  set(ENV{OMP_NUM_THREADS} 2)
+  tms_run(tms_custom_model "custom model:.*closed form")
+  if("benchmark" IN_LIST _components)
+    tms_run(tms_custom_model_bench "BM_Step_CapillaryBridge.*particle_steps_per_s=" --benchmark_min_time=0.05)
+  endif()
 endif()
