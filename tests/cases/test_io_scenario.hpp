@@ -57,7 +57,7 @@ TEST_CASE("scenario: MODEL.md defaults and an exact round trip through the resol
   tms::Scenario t = s;
   t.furnace.heating_rate = 250;
   t.time.time_step = 0.1 / 3.0;  // not representable in few digits: shortest round-trip printing
-  t.output.profile_times = {1.5, 2e-3};
+  t.output.profile_times = {1.5, 2.0 / 3.0};  // whole steps of time_step (validate_scenario)
   t.sample.source = "file";
   t.sample.file = "a \"quoted\" name.csv";
   const auto dir = tms_test_io::temp_dir("roundtrip");
@@ -93,7 +93,7 @@ TEST_CASE("scenario: --set overrides use the same names and checks") {
     return std::string();
   };
   CHECK(msg("furnace.hold_temprature=3").find("did you mean furnace.hold_temperature") != std::string::npos);
-  CHECK(msg("furnace.hold_temperature=-3").find("out of range; allowed: > 0.0 K") != std::string::npos);
+  CHECK(msg("furnace.hold_temperature=-3").find("out of range; allowed: (0.0, 2323.15] K") != std::string::npos);
   CHECK(msg("heat.emissivity=1.5").find("[heat] emissivity = 1.5 is out of range; allowed: [0.0, 1.0]") != std::string::npos);
   CHECK(msg("sample.source=fil").find("one of \"generate\" or \"file\"") != std::string::npos);
   CHECK(msg("output.plots=1").find("wrong type") != std::string::npos);

@@ -7,7 +7,10 @@
 // Every key is declared once, in visit_fields(): its section, name, unit, allowed range and doc line.
 // Reading, --set, writing and the documentation table all walk that one list, so they cannot
 // disagree. Errors are ScenarioError, whose message names the file, the key, the value and the range;
-// an unknown key names the nearest valid one (edit distance).
+// an unknown key names the nearest valid one (edit distance). Every range is physical (limits below,
+// docs/fast_firing.md says where each comes from); validate_scenario() checks the keys against each
+// other (the alumina correlations' temperature range, a skin below the particle radius, times that are
+// whole steps).
 #pragma once
 
 #include <algorithm>
@@ -20,6 +23,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -109,14 +113,35 @@ struct Scenario {
     return furnace.heating_rate > 0 ? std::max(0.0, furnace.hold_temperature - furnace.initial_temperature) / furnace.heating_rate : 0.0;
   }
   double total_time() const { return time.end_time > 0 ? time.end_time : ramp_time() + furnace.hold_time; }
-  double area_scaling() const {
-    return scaling.area_scaling > 0 ? scaling.area_scaling : sample.diameter / scaling.experimental_diameter;
+  // The thermal similarity factors (MODEL.md 5) for a numerical sample of diameter d_num: the given
+  // S_a and S_l, or d_num / d_exp and (d_num / d_exp)^2. The one place they are derived (a read
+  // sample's d_num is that of its bounding cylinder, known only once the particles are read).
+  struct ThermalScaling {
+    double area = 0, length = 0;  // S_a, S_l
+  };
+  ThermalScaling thermal_scaling(double numerical_diameter) const {
+    const double ratio = numerical_diameter / scaling.experimental_diameter;
+    return {scaling.area_scaling > 0 ? scaling.area_scaling : ratio, scaling.length_scaling > 0 ? scaling.length_scaling : ratio * ratio};
   }
-  double length_scaling() const {
-    const double r = sample.diameter / scaling.experimental_diameter;
-    return scaling.length_scaling > 0 ? scaling.length_scaling : r * r;
-  }
+  double area_scaling() const { return thermal_scaling(sample.diameter).area; }
+  double length_scaling() const { return thermal_scaling(sample.diameter).length; }
 };
+
+// Physical limits the bounds below come from.
+namespace limits {
+// The alumina correlations (1) and (2) are fits to Munro's evaluated data for sintered alpha-alumina
+// (paper ref. [57]; J. Am. Ceram. Soc. 80 (1997) 1919), tabulated from 20 °C to 1500 °C. Outside
+// that range they extrapolate (c_p turns negative below about 110 K).
+inline constexpr double alumina_min_temperature = 293.15;   // [K] 20 °C
+inline constexpr double alumina_max_temperature = 1773.15;  // [K] 1500 °C
+// Solid-state sintering ends where the solid melts: Al2O3 at 2050 °C (Munro 1997).
+inline constexpr double melting_temperature = 2323.15;      // [K]
+// Particles in one run: 5e7 at about 0.85 kB each (docs/fast_firing.md) is about 42 GB, what an 80 GB
+// GPU holds beside its neighbour list; the host needs about as much.
+inline constexpr double max_particles = 5e7;
+// Steps in one run.
+inline constexpr double max_steps = 1e10;
+}  // namespace limits
 
 namespace detail {
 
@@ -213,66 +238,66 @@ void visit_fields(Scenario& s, F&& f) {
   auto& a = s.sample;
   str("sample", "source", &a.source, "generate|file", "generate a force-biased packing, or read a particle CSV");
   str("sample", "file", &a.file, nullptr, "particle CSV (x,y,z,radius[,...]) when source = \"file\"; relative to the scenario file");
-  num("sample", "diameter", &a.diameter, "m", 0, inf, true, false, "cylinder diameter d_num");
-  num("sample", "height", &a.height, "m", 0, inf, true, false, "cylinder height");
-  num("sample", "particle_radius", &a.particle_radius, "m", 0, inf, true, false, "particle radius R0 before the radius scaling");
+  num("sample", "diameter", &a.diameter, "m", 0, 1, true, false, "cylinder diameter d_num");
+  num("sample", "height", &a.height, "m", 0, 1, true, false, "cylinder height");
+  num("sample", "particle_radius", &a.particle_radius, "m", 1e-9, 1e-3, false, false, "particle radius R0 before the radius scaling (powders: 1 nm to 1 mm)");
   num("sample", "radius_scale", &a.radius_scale, "", 1, 1.2, false, false, "every radius times this after packing (initial connectivity)");
   num("sample", "packing_fraction", &a.packing_fraction, "", 0.05, 0.74, false, false, "target solid fraction of the packing");
   num("sample", "relax_overlap", &a.relax_overlap, "", 0, 0.1, false, false, "packing relaxes until the largest overlap / diameter is below this (0: generator default)");
   num("sample", "seed", &a.seed, "", 0, 9.2e18, false, false, "packing seed");
   str("sample", "outer_layer", &a.outer_layer, "paper|shell", "outer-layer rule: paper (N_outer = A/(pi R0^2)) or shell (centres within one diameter of the surface)");
   num("sample", "defect_count", &a.defect_count, "", 0, 1e6, false, false, "number of artificial pores");
-  num("sample", "defect_radius_min", &a.defect_radius_min, "m", 0, inf, true, false, "smallest pore radius");
-  num("sample", "defect_radius_max", &a.defect_radius_max, "m", 0, inf, true, false, "largest pore radius");
+  num("sample", "defect_radius_min", &a.defect_radius_min, "m", 0, 1, true, false, "smallest pore radius");
+  num("sample", "defect_radius_max", &a.defect_radius_max, "m", 0, 1, true, false, "largest pore radius");
   num("sample", "defect_seed", &a.defect_seed, "", 0, 9.2e18, false, false, "seed of the pore positions");
   auto& m = s.material;
-  num("material", "density", &m.density, "kg/m^3", 0, inf, true, false, "true density rho (thermal mass)");
-  num("material", "youngs_modulus", &m.youngs_modulus, "Pa", 0, inf, true, false, "Young's modulus E");
+  num("material", "density", &m.density, "kg/m^3", 100, 30000, false, false, "true density rho (thermal mass; solids: osmium, the densest, 22,590)");
+  num("material", "youngs_modulus", &m.youngs_modulus, "Pa", 1e6, 1.2e12, false, false, "Young's modulus E (solids: soft rubber to diamond)");
   num("material", "poisson_ratio", &m.poisson_ratio, "", -1, 0.5, true, true, "Poisson's ratio nu");
   str("material", "properties", &m.properties, "alumina|constant", "c_p(T), kappa(T): alumina correlations (1, 2) or constants");
-  num("material", "heat_capacity", &m.heat_capacity, "J/(kg K)", 0, inf, true, false, "c_p when properties = \"constant\"");
-  num("material", "conductivity", &m.conductivity, "W/(m K)", 0, inf, true, false, "kappa when properties = \"constant\"");
+  num("material", "heat_capacity", &m.heat_capacity, "J/(kg K)", 10, 1e4, false, false, "c_p when properties = \"constant\"");
+  num("material", "conductivity", &m.conductivity, "W/(m K)", 1e-3, 3000, false, false, "kappa when properties = \"constant\" (solids: aerogel to diamond)");
   auto& c = s.contact;
   num("contact", "restitution", &c.restitution, "", 0, 1, true, false, "coefficient of restitution e (Hertz-Mindlin)");
   num("contact", "friction", &c.friction, "", -1, 10, false, false, "Coulomb friction mu (< 0: no limit)");
   auto& g = s.sintering;
-  num("sintering", "minimum_temperature", &g.minimum_temperature, "K", 0, inf, true, false, "T_min: sintering from this contact temperature on (eq. 12)");
-  num("sintering", "max_neck_ratio", &g.max_neck_ratio, "", 0, 2, true, true, "stop criterion r_c/R, gives delta_max");
-  num("sintering", "alpha", &g.alpha, "", 0, inf, true, false, "alpha (eq. 21)");
-  num("sintering", "beta", &g.beta, "", 0, inf, true, false, "beta (eq. 21)");
-  num("sintering", "surface_energy", &g.surface_energy, "J/m^2", 0, inf, false, false, "gamma_s");
-  num("sintering", "slip_viscosity", &g.slip_viscosity, "", 0, inf, false, false, "eta (eq. 22)");
-  num("sintering", "atomic_volume", &g.atomic_volume, "m^3", 0, inf, true, false, "Omega (eq. 19)");
-  num("sintering", "boundary_diffusivity", &g.boundary_diffusivity, "m^3/s", 0, inf, true, false, "delta_b D_0b (eq. 19)");
-  num("sintering", "activation_energy", &g.activation_energy, "J/mol", 0, inf, false, false, "Q_b (eq. 19)");
+  num("sintering", "minimum_temperature", &g.minimum_temperature, "K", 0, limits::melting_temperature, true, false, "T_min: sintering from this contact temperature on (eq. 12)");
+  num("sintering", "max_neck_ratio", &g.max_neck_ratio, "", 0, 1, true, false, "stop criterion r_c/R, gives delta_max (a neck is at most as wide as the particle)");
+  num("sintering", "alpha", &g.alpha, "", 0, 100, true, false, "alpha (eq. 21; a geometric factor of order 1)");
+  num("sintering", "beta", &g.beta, "", 0, 100, true, false, "beta (eq. 21; a geometric factor of order 1)");
+  num("sintering", "surface_energy", &g.surface_energy, "J/m^2", 0, 10, false, false, "gamma_s (solids: 0.1 to 5)");
+  num("sintering", "slip_viscosity", &g.slip_viscosity, "", 0, 100, false, false, "eta (eq. 22)");
+  num("sintering", "atomic_volume", &g.atomic_volume, "m^3", 1e-31, 1e-27, false, false, "Omega (eq. 19)");
+  num("sintering", "boundary_diffusivity", &g.boundary_diffusivity, "m^3/s", 0, 1e-3, true, false, "delta_b D_0b (eq. 19)");
+  num("sintering", "activation_energy", &g.activation_energy, "J/mol", 0, 2e6, false, false, "Q_b (eq. 19)");
   auto& h = s.heat;
   num("heat", "emissivity", &h.emissivity, "", 0, 1, false, false, "eps (eq. 3)");
-  num("heat", "stefan_boltzmann", &h.stefan_boltzmann, "W/(m^2 K^4)", 0, inf, false, false, "sigma (SI; the 2022 MUSEN bug is 1000x)");
-  num("heat", "convection_coefficient", &h.convection_coefficient, "W/(m^2 K)", 0, inf, false, false, "h_c (eq. 5)");
+  num("heat", "stefan_boltzmann", &h.stefan_boltzmann, "W/(m^2 K^4)", 0, 1e-4, false, false, "sigma (SI; the 2022 MUSEN bug is 1000x)");
+  num("heat", "convection_coefficient", &h.convection_coefficient, "W/(m^2 K)", 0, 1e4, false, false, "h_c (eq. 5)");
   num("heat", "resistivity_minimum", &h.resistivity_minimum, "", 0, 1, true, false, "f* of green necks (eq. 8)");
-  num("heat", "lambda_min", &h.lambda_min, "", 0, inf, false, false, "delta/L below which f_res = f*");
-  num("heat", "lambda_max", &h.lambda_max, "", 0, inf, false, false, "delta/L above which f_res = 1");
-  num("heat", "normalising_length_factor", &h.normalising_length_factor, "", 0, inf, true, false, "L = factor * R (1: paper, 2: MUSEN)");
+  num("heat", "lambda_min", &h.lambda_min, "", 0, 1, false, false, "delta/L below which f_res = f*");
+  num("heat", "lambda_max", &h.lambda_max, "", 0, 1, false, false, "delta/L above which f_res = 1");
+  num("heat", "normalising_length_factor", &h.normalising_length_factor, "", 0, 10, true, false, "L = factor * R (1: paper, 2: MUSEN)");
   auto& k = s.scaling;
-  num("scaling", "mass_scale", &k.mass_scale, "", 0, inf, true, false, "S_m, mechanical mass scaling");
-  num("scaling", "experimental_diameter", &k.experimental_diameter, "m", 0, inf, true, false, "d_exp, the experimental sample the numerical one stands for");
-  num("scaling", "area_scaling", &k.area_scaling, "", 0, inf, false, false, "S_a (0: d_num / d_exp)");
-  num("scaling", "length_scaling", &k.length_scaling, "", 0, inf, false, false, "S_l (0: (d_num / d_exp)^2)");
+  num("scaling", "mass_scale", &k.mass_scale, "", 1, 1e25, false, false, "S_m, mechanical mass scaling");
+  num("scaling", "experimental_diameter", &k.experimental_diameter, "m", 0, 10, true, false, "d_exp, the experimental sample the numerical one stands for");
+  num("scaling", "area_scaling", &k.area_scaling, "", 0, 1, false, false, "S_a (0: d_num / d_exp)");
+  num("scaling", "length_scaling", &k.length_scaling, "", 0, 1, false, false, "S_l (0: (d_num / d_exp)^2)");
   auto& u = s.furnace;
-  num("furnace", "initial_temperature", &u.initial_temperature, "K", 0, inf, true, false, "T_0 of furnace and particles");
-  num("furnace", "hold_temperature", &u.hold_temperature, "K", 0, inf, true, false, "T_hold");
-  num("furnace", "heating_rate", &u.heating_rate, "K/s", 0, inf, false, false, "heating rate (0: instantaneous)");
-  num("furnace", "hold_time", &u.hold_time, "s", 0, inf, false, false, "time at T_hold");
+  num("furnace", "initial_temperature", &u.initial_temperature, "K", 0, limits::melting_temperature, true, false, "T_0 of furnace and particles (alumina: 293.15 to 1773.15)");
+  num("furnace", "hold_temperature", &u.hold_temperature, "K", 0, limits::melting_temperature, true, false, "T_hold (alumina: 293.15 to 1773.15)");
+  num("furnace", "heating_rate", &u.heating_rate, "K/s", 0, 1e5, false, false, "heating rate (0: instantaneous)");
+  num("furnace", "hold_time", &u.hold_time, "s", 0, 1e9, false, false, "time at T_hold");
   auto& t = s.time;
   num("time", "time_step", &t.time_step, "s", 0, 1, true, false, "dt");
-  num("time", "end_time", &t.end_time, "s", 0, inf, false, false, "simulated furnace time (0: ramp + hold_time)");
-  num("time", "skin", &t.skin, "m", 0, inf, false, false, "Verlet skin (0: a quarter of the largest radius)");
+  num("time", "end_time", &t.end_time, "s", 0, 1e9, false, false, "simulated furnace time (0: ramp + hold_time)");
+  num("time", "skin", &t.skin, "m", 0, 1e-3, false, false, "Verlet skin, below R0 (0: a quarter of the largest radius)");
   auto& o = s.output;
-  num("output", "series_interval", &o.series_interval, "s", 0, inf, true, false, "series.csv row interval");
-  num("output", "profile_times", &o.profile_times, "s", 0, inf, false, false, "profiles.csv times (the end is always added)");
-  num("output", "vtu_interval", &o.vtu_interval, "s", 0, inf, false, false, "ParaView snapshot interval (0: start and end)");
+  num("output", "series_interval", &o.series_interval, "s", 0, 1e9, true, false, "series.csv row interval");
+  num("output", "profile_times", &o.profile_times, "s", 0, 1e9, false, false, "profiles.csv times (0 and the end are always added; times after the end are skipped)");
+  num("output", "vtu_interval", &o.vtu_interval, "s", 0, 1e9, false, false, "ParaView snapshot interval (0: start and end)");
   num("output", "csv_interval", &o.csv_interval, "steps", 0, 9.2e18, false, false, "particle CSV snapshot every N steps (0: none)");
-  num("output", "checkpoint_interval", &o.checkpoint_interval, "s", 0, inf, false, false, "checkpoint interval (0: at the end only)");
+  num("output", "checkpoint_interval", &o.checkpoint_interval, "s", 0, 1e9, false, false, "checkpoint interval (0: at the end only)");
   num("output", "probe_count", &o.probe_count, "", 1, 1000, false, false, "probe spheres along the mid-height diameter");
   num("output", "histogram_bins", &o.histogram_bins, "", 1, 10000, false, false, "bins of the neck-size histogram over r_c/R in [0, 1]");
   ScenarioField plots{"output", "plots", &o.plots, "", -inf, inf, false, false, nullptr, "make PNG plots at the end (python3 + matplotlib)"};
@@ -312,6 +337,15 @@ inline void check_range(const std::string& where, const ScenarioField& f, double
 
 }  // namespace detail
 
+// The number of steps nearest to a time: outputs happen at whole steps.
+inline std::size_t steps_for(double time, double dt) { return static_cast<std::size_t>(std::llround(time / dt)); }
+
+// Whether `time` is a whole number of steps of dt (to rounding).
+inline bool is_whole_steps(double time, double dt) {
+  const double n = time / dt;
+  return std::abs(n - std::round(n)) <= 1e-6 + 1e-12 * n;
+}
+
 // Cross-key consistency (each message names the keys involved).
 inline void validate_scenario(const Scenario& sc, const std::string& where) {
   auto fail = [&](const std::string& what) { detail::scenario_fail(where, what); };
@@ -324,25 +358,62 @@ inline void validate_scenario(const Scenario& sc, const std::string& where) {
       fail("[sample] diameter = " + format_number(a.diameter) + " m and height = " + format_number(a.height) +
            " m must each be at least 4 particle radii (particle_radius = " + format_number(a.particle_radius) + " m)");
     const double n = a.packing_fraction * 0.25 * a.diameter * a.diameter * a.height / (4.0 / 3.0 * a.particle_radius * a.particle_radius * a.particle_radius);
-    if (n > 5e7)
+    if (n > limits::max_particles)
       fail("[sample] diameter, height and particle_radius give about " + format_number(std::round(n)) +
-           " particles; allowed: at most 5e7");
+           " particles; allowed: at most " + format_number(limits::max_particles) + " (what fits the memory)");
+    if (a.packing_fraction / (a.radius_scale * a.radius_scale * a.radius_scale) >= 0.64)
+      fail("[sample] packing_fraction = " + format_number(a.packing_fraction) + " with radius_scale = " + format_number(a.radius_scale) +
+           ": packing_fraction / radius_scale^3 must be below random close packing, 0.64 (the packing is made before the radii "
+           "are scaled)");
+    if (sc.time.skin >= a.particle_radius)
+      fail("[time] skin = " + format_number(sc.time.skin) + " m must be below the particle radius [sample] particle_radius = " +
+           format_number(a.particle_radius) + " m (a wider skin lists far more pairs than touch; 0: automatic)");
   }
   if (a.defect_radius_min > a.defect_radius_max)
     fail("[sample] defect_radius_min = " + format_number(a.defect_radius_min) + " m must not exceed defect_radius_max = " +
          format_number(a.defect_radius_max) + " m");
   if (sc.heat.lambda_max < sc.heat.lambda_min)
     fail("[heat] lambda_max = " + format_number(sc.heat.lambda_max) + " must be >= lambda_min = " + format_number(sc.heat.lambda_min));
-  if (sc.furnace.heating_rate > 0 && sc.furnace.hold_temperature <= sc.furnace.initial_temperature)
-    fail("[furnace] hold_temperature = " + format_number(sc.furnace.hold_temperature) +
-         " K must be above initial_temperature = " + format_number(sc.furnace.initial_temperature) + " K for a ramp");
+  const auto& f = sc.furnace;
+  if (sc.material.properties == "alumina")
+    for (const auto& [key, T] : {std::pair{"initial_temperature", f.initial_temperature}, std::pair{"hold_temperature", f.hold_temperature}})
+      if (T < limits::alumina_min_temperature || T > limits::alumina_max_temperature)
+        fail(std::string("[furnace] ") + key + " = " + format_number(T) + " K is outside the range of the alumina correlations, [" +
+             format_number(limits::alumina_min_temperature) + ", " + format_number(limits::alumina_max_temperature) +
+             "] K (20 to 1500 °C, where c_p and kappa were measured); for other temperatures give [material] properties = "
+             "\"constant\" with heat_capacity and conductivity");
+  if (f.heating_rate > 0 && f.hold_temperature <= f.initial_temperature)
+    fail("[furnace] hold_temperature = " + format_number(f.hold_temperature) + " K must be above initial_temperature = " +
+         format_number(f.initial_temperature) + " K for a ramp");
+  const double dt = sc.time.time_step;
   if (!(sc.total_time() > 0))
     fail("the run is empty: [furnace] hold_time and [time] end_time are both 0; set one of them > 0 s");
-  if (sc.total_time() / sc.time.time_step > 1e10)
-    fail("[time] end_time / time_step = " + format_number(sc.total_time() / sc.time.time_step) + " steps; allowed: at most 1e10");
-  if (sc.output.series_interval < sc.time.time_step)
+  if (sc.total_time() / dt > limits::max_steps)
+    fail("[time] end_time / time_step = " + format_number(sc.total_time() / dt) + " steps; allowed: at most " +
+         format_number(limits::max_steps));
+  // Outputs happen at whole steps: a time that is not one is refused rather than rounded.
+  auto whole = [&](const std::string& key, double t) {
+    if (is_whole_steps(t, dt)) return;
+    auto text = [](const char* f, double v) {
+      char b[32];
+      std::snprintf(b, sizeof b, f, v);
+      return std::string(b);
+    };
+    const double lo = std::max(1.0, std::floor(t / dt));
+    fail(key + " = " + format_number(t) + " s is " + text("%.4g", t / dt) + " steps of [time] time_step = " + format_number(dt) +
+         " s; outputs and the end happen at whole steps: use a multiple of time_step, e.g. " + text("%.6g", lo * dt) + " or " +
+         text("%.6g", (lo + 1) * dt) + " s");
+  };
+  if (sc.time.end_time > 0) whole("[time] end_time", sc.time.end_time);
+  if (steps_for(sc.total_time(), dt) < 1)
+    fail("the run has no step: its length " + format_number(sc.total_time()) + " s is below [time] time_step = " + format_number(dt) + " s");
+  if (sc.output.series_interval < dt)
     fail("[output] series_interval = " + format_number(sc.output.series_interval) + " s must be >= [time] time_step = " +
-         format_number(sc.time.time_step) + " s");
+         format_number(dt) + " s");
+  whole("[output] series_interval", sc.output.series_interval);
+  if (sc.output.vtu_interval > 0) whole("[output] vtu_interval", sc.output.vtu_interval);
+  if (sc.output.checkpoint_interval > 0) whole("[output] checkpoint_interval", sc.output.checkpoint_interval);
+  for (double t : sc.output.profile_times) whole("[output] profile_times entry", t);
 }
 
 namespace detail {

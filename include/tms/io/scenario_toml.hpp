@@ -131,10 +131,17 @@ inline void apply_scenario_table(Scenario& s, const toml::table& root, const std
   }
 }
 
-// Reads a scenario file over the defaults (MODEL.md) and checks it.
+// Reads a scenario file over the defaults (MODEL.md) and checks it. A relative [sample] file is taken
+// relative to the scenario file and stored as an absolute path, so that the scenario means the same
+// from any working folder (and its resolved copy can be moved).
 inline Scenario read_scenario(const std::filesystem::path& path, Scenario base = {}) {
   const std::string where = path.string();
-  if (!std::filesystem::exists(path)) throw ScenarioError(where + ": no such file");
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw ScenarioError(where + ": no such file");
+  if (std::filesystem::is_directory(status)) throw ScenarioError(where + ": is a folder, not a scenario file (TOML)");
+  if (!std::filesystem::is_regular_file(status))
+    throw ScenarioError(where + ": is not a regular file (a device, pipe or socket), not a scenario file (TOML)");
   toml::table root;
   try {
     root = toml::parse_file(path.string());
@@ -144,7 +151,7 @@ inline Scenario read_scenario(const std::filesystem::path& path, Scenario base =
   }
   apply_scenario_table(base, root, where);
   if (base.sample.source == "file" && !base.sample.file.empty() && std::filesystem::path(base.sample.file).is_relative())
-    base.sample.file = (path.parent_path() / base.sample.file).lexically_normal().string();
+    base.sample.file = std::filesystem::absolute(path.parent_path() / base.sample.file).lexically_normal().string();
   validate_scenario(base, where);
   return base;
 }
