@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cmath>
 #include <string>
 
 #include "fire_options.hpp"
@@ -15,10 +16,18 @@ namespace fire {
 inline int parse_command_line(int argc, const char* const* argv, Options& opt) {
   CLI::App app{"tms-fire: fire a green body in a virtual furnace and write the paper's observables.\n"
                "Without a scenario it runs the built-in default: a scaled-down 1350 C instantaneous firing of an\n"
-               "Al2O3 cylinder (about 3000 particles, under a minute on 2 cores). See docs/fast_firing.md."};
-  app.add_option("scenario", opt.scenario_file, "scenario file (TOML); keys and defaults: docs/fast_firing.md");
-  app.add_option("--out,-o", opt.out_dir, "output folder (default: fire-out)");
-  app.add_option("--set,-s", opt.sets, "override a scenario key, e.g. --set furnace.hold_temperature=1523.15 (repeatable)")
+               "Al2O3 cylinder (3002 particles, 300 s of furnace time: 20-40 s on 2 idle cores). See docs/fast_firing.md."};
+  app.footer("Output folder: a new run needs a new or empty folder; --overwrite replaces an earlier run there (only its\n"
+             "own files); --resume DIR continues it. SIGINT (Ctrl-C), SIGTERM and SIGHUP stop cleanly: outputs and a\n"
+             "checkpoint are written, exit code 130, 143 or 129; continue with --resume. Exit codes: 0 done, 1 error,\n"
+             "2 scenario or command-line error, 3 wall-time limit.");
+  app.add_option("scenario", opt.scenario_file, "scenario file (TOML); keys, defaults and ranges: docs/fast_firing.md");
+  app.add_option("--out,-o", opt.out_dir, std::string("output folder, new or empty (default: ") + default_out_dir + ")");
+  app.add_flag("--overwrite", opt.overwrite,
+               "replace the outputs of an earlier run in the --out folder (only the files tms-fire writes; others stay)");
+  app.add_option("--set,-s", opt.sets,
+                 "override a scenario key, as that line in the scenario file, e.g. --set furnace.hold_temperature=1523.15 "
+                 "(repeatable)")
       ->take_all()
       ->allow_extra_args(false);  // one value per --set, so that a scenario file after it is not taken for one
   app.add_option("--backend", opt.backend, "openmp or cuda (cuda only in a CUDA build)");
@@ -27,8 +36,21 @@ inline int parse_command_line(int argc, const char* const* argv, Options& opt) {
   app.add_option("--max-wall-time", opt.max_wall_time,
                  "stop cleanly after this many seconds of wall time (outputs and checkpoint written, exit code 3); "
                  "continue with --resume")
-      ->check(CLI::NonNegativeNumber);
-  app.add_flag("--dry-run", opt.dry_run, "print the resolved scenario and the derived numbers, then exit");
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double s = 0;
+            try {
+              std::size_t used = 0;
+              s = std::stod(v, &used);
+              if (used != v.size()) return std::string("'" + v + "' is not a number of seconds");
+            } catch (const std::exception&) {
+              return std::string("'" + v + "' is not a number of seconds");
+            }
+            return std::isfinite(s) && s >= 0 ? std::string() : std::string(v + " is not a number of seconds >= 0");
+          },
+          "SECONDS >= 0"));
+  app.add_flag("--dry-run", opt.dry_run,
+               "check everything the run checks and print the resolved scenario and the derived numbers; write nothing");
   app.add_flag("--quiet,-q", opt.quiet, "no progress on stderr");
   app.set_version_flag("--version", std::string("tms-fire ") + version);
   try {

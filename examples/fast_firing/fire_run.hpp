@@ -4,6 +4,7 @@
 // (toml++ does not compile under nvcc): built with TMS_FIRE_WITH_CUDA, this calls fire::run_cuda.
 #pragma once
 
+#include <cmath>
 #include <exception>
 #include <filesystem>
 #include <string>
@@ -19,19 +20,45 @@
 
 namespace fire {
 
-// Resolves the scenario from the options (file or default, then --set, then checks).
-inline tms::Scenario resolve_scenario(const Options& opt) {
-  tms::Scenario s;
+// Checks the options that need no scenario.
+inline void check_options(const Options& opt) {
+  if (opt.backend != "openmp" && opt.backend != "cuda")
+    throw tms::ScenarioError("--backend " + opt.backend + ": allowed: openmp or cuda");
+  if (opt.threads < 0) throw tms::ScenarioError("--threads " + std::to_string(opt.threads) + ": allowed: >= 0 (0: OpenMP default)");
+  if (!std::isfinite(opt.max_wall_time) || opt.max_wall_time < 0)
+    throw tms::ScenarioError("--max-wall-time " + detail::g(opt.max_wall_time) + ": allowed: a number of seconds >= 0 (0: no limit)");
   if (!opt.resume_dir.empty()) {
     if (!opt.scenario_file.empty() || !opt.sets.empty())
       throw tms::ScenarioError("--resume continues the run exactly as it was: give no scenario file and no --set with it");
-    const auto path = std::filesystem::path(opt.resume_dir) / "scenario.resolved.toml";
-    if (!std::filesystem::exists(path))
-      throw tms::ScenarioError(opt.resume_dir + ": not a tms-fire output folder (no scenario.resolved.toml)");
+    if (!opt.out_dir.empty())
+      throw tms::ScenarioError("--resume " + opt.resume_dir + " continues in that folder: give no --out with it");
+    if (opt.overwrite) throw tms::ScenarioError("--resume continues a run, --overwrite replaces it: give one of them");
+  }
+}
+
+// Resolves the scenario from the options: the file (or the built-in default), then the --set
+// overrides, then the checks. A --set is the same as that line in the scenario file, so a relative
+// [sample] file from --set is taken relative to the scenario file (to the working folder without one);
+// every path ends up absolute.
+inline tms::Scenario resolve_scenario(const Options& opt) {
+  namespace fs = std::filesystem;
+  if (!opt.resume_dir.empty()) {
+    const auto path = fs::path(opt.resume_dir) / "scenario.resolved.toml";
+    if (!fs::exists(path)) throw tms::ScenarioError(opt.resume_dir + ": not a tms-fire output folder (no scenario.resolved.toml)");
     return tms::read_scenario(path);
   }
-  s = opt.scenario_file.empty() ? default_scenario() : tms::read_scenario(opt.scenario_file);
+  if (!opt.scenario_file.empty() && fs::is_directory(opt.scenario_file))
+    throw tms::ScenarioError(opt.scenario_file + ": is a folder, not a scenario file (TOML)" +
+                             (fs::exists(fs::path(opt.scenario_file) / "scenario.resolved.toml")
+                                  ? std::string("; it holds a run: continue it with tms-fire --resume ") + opt.scenario_file
+                                  : std::string()));
+  tms::Scenario s = opt.scenario_file.empty() ? default_scenario() : tms::read_scenario(opt.scenario_file);
+  const std::string file_before = s.sample.file;
   for (const auto& a : opt.sets) tms::apply_override(s, a);
+  if (s.sample.file != file_before && !s.sample.file.empty() && fs::path(s.sample.file).is_relative()) {
+    const fs::path base = opt.scenario_file.empty() ? fs::current_path() : fs::absolute(opt.scenario_file).parent_path();
+    s.sample.file = (base / s.sample.file).lexically_normal().string();
+  }
   tms::validate_scenario(s, opt.sets.empty() ? (opt.scenario_file.empty() ? "default scenario" : opt.scenario_file)
                                              : "scenario with --set");
   return s;
@@ -40,9 +67,7 @@ inline tms::Scenario resolve_scenario(const Options& opt) {
 // Runs the application; never throws: errors are a message on opt.err and a non-zero code.
 inline int run(const Options& opt) {
   try {
-    if (opt.backend != "openmp" && opt.backend != "cuda")
-      throw tms::ScenarioError("--backend " + opt.backend + ": allowed: openmp or cuda");
-    if (opt.threads < 0) throw tms::ScenarioError("--threads " + std::to_string(opt.threads) + ": allowed: >= 0 (0: OpenMP default)");
+    check_options(opt);
     const tms::Scenario sc = resolve_scenario(opt);
     const std::string resolved = tms::scenario_to_toml(sc);
     if (opt.backend == "cuda") {

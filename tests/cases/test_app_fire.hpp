@@ -225,7 +225,7 @@ TEST_CASE("tms-fire: the command line takes options before and after the scenari
   fire::Options defaults;
   CHECK(parse({}, defaults, err) == -1);  // no scenario: the built-in default
   CHECK(defaults.scenario_file.empty());
-  CHECK(defaults.out_dir == "fire-out");
+  CHECK(fire::output_dir(defaults) == "fire-out");
   fire::Options bad;
   CHECK(parse({"--max-wall-time", "-5"}, bad, err) == fire::exit_usage);
   CHECK(err.find("--max-wall-time") != std::string::npos);

@@ -1,0 +1,175 @@
+// fire_plan.hpp: what tms-fire derives from a scenario before the first step: the number of steps and
+// the output schedule, the sample's counts and size, the similarity factors S_a and S_l, the time
+// scales and stability limits; the dry run's report of it; and the heat-step check, whose advice names
+// what binds (conduction through the necks, or radiation and convection at the surface).
+#pragma once
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <tms/analysis/density.hpp>
+#include <tms/concepts.hpp>
+#include <tms/contact/timescales.hpp>
+#include <tms/core/simulation.hpp>
+#include <tms/io/scenario.hpp>
+#include <tms/sample/outer_layer.hpp>
+#include <tms/thermal/conduction.hpp>
+
+#include "fire_model.hpp"
+#include "fire_tables.hpp"
+
+namespace fire {
+
+struct Plan {
+  // the clock and the outputs, in steps
+  double dt = 0;
+  std::size_t total_steps = 0;
+  std::size_t series_every = 1, vtu_every = 0, checkpoint_every = 0, csv_every = 0;  // 0: never (vtu, checkpoint: start and end)
+  std::set<std::size_t> profile_steps;
+  // the sample
+  bool estimated = false;  // a dry run of a large generated sample: counts estimated, not generated
+  std::size_t particles = 0, outer = 0, pores = 0;
+  double numerical_diameter = 0;  // d_num: the scenario's diameter (generated) or the read body's
+  tms::Scenario::ThermalScaling scaling;
+  double unscaled_radius = 0, mean_radius = 0, green_overlap = 0;
+  double thermal_limit = 0;  // min C_i / sum G_i at the start [s]
+  std::string time_scales;   // the time-scale report (tms/contact/timescales.hpp)
+};
+
+// A dry run generates samples up to this many particles (seconds) and estimates larger ones.
+inline constexpr double dry_run_generate_limit = 20000;
+
+// The clock and the output schedule (the scenario's times are whole steps: validate_scenario).
+inline Plan schedule(const tms::Scenario& sc) {
+  Plan p;
+  const auto& o = sc.output;
+  p.dt = sc.time.time_step;
+  p.total_steps = tms::steps_for(sc.total_time(), p.dt);
+  p.series_every = std::max<std::size_t>(1, tms::steps_for(o.series_interval, p.dt));
+  p.vtu_every = o.vtu_interval > 0 ? std::max<std::size_t>(1, tms::steps_for(o.vtu_interval, p.dt)) : 0;
+  p.checkpoint_every = o.checkpoint_interval > 0 ? std::max<std::size_t>(1, tms::steps_for(o.checkpoint_interval, p.dt)) : 0;
+  p.csv_every = static_cast<std::size_t>(o.csv_interval);
+  for (double t : o.profile_times)
+    if (tms::steps_for(t, p.dt) <= p.total_steps) p.profile_steps.insert(tms::steps_for(t, p.dt));
+  p.profile_steps.insert(p.total_steps);
+  p.profile_steps.insert(0);
+  return p;
+}
+
+// The estimated particle count of a generated sample.
+inline double estimated_particles(const tms::Scenario& sc) {
+  const double Rs = sc.sample.particle_radius * sc.sample.radius_scale;
+  const double V = 0.25 * std::numbers::pi * sc.sample.diameter * sc.sample.diameter * sc.sample.height;
+  return std::round(sc.sample.packing_fraction * V / tms::sphere_volume(Rs));
+}
+
+// d_num: a generated sample's is the scenario's diameter; a read body's that of the cylinder about the
+// z axis that encloses it, measured once on the green body (a resumed run keeps it: RunState).
+inline double numerical_diameter(const tms::Scenario& sc, const tms::ParticleSet& green) {
+  return sc.sample.source == "generate" ? sc.sample.diameter : 2.0 * tms::bounding_cylinder(green, 0, 0).radius;
+}
+
+// The dry run's estimates for a generated sample too large to generate: counts from the packing
+// fraction, the green overlap from the radius scaling, the thermal limit C/(z G) with z = 6 green
+// contacts at T_0 (conduction only).
+template <class Props>
+Plan estimate(const tms::Scenario& sc) {
+  Plan p = schedule(sc);
+  p.estimated = true;
+  const double R0 = sc.sample.particle_radius, Rs = R0 * sc.sample.radius_scale;
+  p.particles = static_cast<std::size_t>(estimated_particles(sc));
+  const tms::Cylinder c{{0, 0, 0}, 0.5 * sc.sample.diameter, sc.sample.height};
+  p.outer = sc.sample.outer_layer == "paper" ? tms::outer_layer_count(c, R0) : 0;
+  p.numerical_diameter = sc.sample.diameter;
+  p.scaling = sc.thermal_scaling(p.numerical_diameter);
+  p.unscaled_radius = R0;
+  p.mean_radius = Rs;
+  p.green_overlap = 2.0 * Rs * (sc.sample.radius_scale - 1.0 + (sc.sample.relax_overlap > 0 ? sc.sample.relax_overlap : 1e-4)) /
+                    sc.sample.radius_scale;
+  const auto heat = make_heat<Props>(sc, p.scaling);
+  const double T0 = sc.furnace.initial_temperature;
+  const double C = sc.material.density * tms::sphere_volume(p.mean_radius) * Props::heat_capacity(heat.properties, T0);
+  tms::ContactGeometry geo;
+  geo.overlap = p.green_overlap;
+  geo.effective_radius = 0.5 * p.mean_radius;
+  geo.conductivity_i = geo.conductivity_j = Props::conductivity(heat.properties, T0);
+  p.thermal_limit = C / (6.0 * tms::Conduction::conductance(heat.template mechanism<tms::Conduction>(), geo));
+  return p;
+}
+
+// What the time-scale report needs.
+inline tms::TimeScaleInput time_scale_input(const tms::Scenario& sc, const Plan& p) {
+  tms::TimeScaleInput in;
+  in.radius = p.mean_radius;
+  in.density = sc.material.density;
+  in.mass_scale = sc.scaling.mass_scale;
+  in.time_step = p.dt;
+  in.temperature = sc.furnace.hold_temperature;
+  in.green_overlap = p.green_overlap;
+  in.thermal_limit = std::isfinite(p.thermal_limit) ? p.thermal_limit : 0.0;
+  return in;
+}
+
+// The time scales; throws std::invalid_argument (from the report) if the step is unstable.
+inline void add_time_scales(Plan& p, const tms::Scenario& sc) { p.time_scales = tms::time_scales(make_law(sc), time_scale_input(sc, p)).text; }
+
+// The dry run's output: the resolved scenario, then the derived numbers as TOML comments.
+inline std::string dry_run_report(const std::string& resolved, const tms::Scenario& sc, const Plan& p) {
+  using detail::g;
+  std::ostringstream out;
+  out << resolved << "\n# ---- derived (dry run" << (p.estimated ? "; counts estimated, not generated" : "") << ") ----\n";
+  out << "# particles N                " << p.particles << "\n# outer layer N_outer        " << p.outer << "\n";
+  if (p.pores) out << "# pores                      " << p.pores << "\n";
+  out << "# numerical diameter d_num   " << g(p.numerical_diameter) << " m\n";
+  out << "# S_a                        " << g(p.scaling.area) << "\n# S_l                        " << g(p.scaling.length) << "\n";
+  out << "# steps                      " << p.total_steps << " of " << g(p.dt) << " s to t = " << g(sc.total_time()) << " s\n";
+  out << "# thermal limit" << (p.estimated ? " (estimate)   " : "              ") << g(p.thermal_limit)
+      << (p.estimated ? " s (green, cold, z = 6)\n" : " s (min C_i / sum G_i at the start)\n");
+  std::istringstream lines(p.time_scales);
+  for (std::string l; std::getline(lines, l);) out << "# " << l << "\n";
+  return out.str();
+}
+
+// Refuses a time step at or above the heat equation's stability limit min_i C_i / sum G_i (eq. 11),
+// as tms::Simulation's own check would (tms-fire turns that one off to give this message instead),
+// and names what binds: the surface terms alone allow min_i C_i / G_surface,i; where that is within
+// a factor 2 of the limit, radiation and convection bind, else conduction through the necks.
+template <class Heat, class Sim>
+void check_heat_step(Sim& sim, const typename Heat::Params& heat, const tms::Scenario& sc, const tms::Scenario::ThermalScaling& scaling,
+                     double environment_temperature) {
+  const double dt = sc.time.time_step;
+  const double limit = sim.max_stable_heat_step();
+  if (dt < limit) return;
+  const tms::ParticleSet p = sim.particles();
+  double surface = HUGE_VAL;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double C = sc.material.density * tms::sphere_volume(p.radius[i]) * Heat::heat_capacity(heat, p.temperature[i]);
+    const double G =
+        Heat::particle_conductance(heat, tms::SurfaceContext{p.radius[i], p.temperature[i], environment_temperature, p.flags[i]});
+    if (G > 0) surface = std::min(surface, C / G);
+  }
+  auto num = [](double v) { return detail::fixed("%.4g", v); };
+  std::string m = "time step [time] time_step = " + num(dt) + " s is too large for the heat equation at step " +
+                  std::to_string(sim.step_count()) + " (t = " + num(sim.time()) +
+                  " s): the explicit temperature update (eq. 11) is stable only for dt < min_i C_i / sum_j G_ij = " + num(limit) +
+                  " s. ";
+  const bool surface_binds = surface < 2.0 * limit;
+  if (surface_binds)
+    m += "What binds: radiation and convection at the surface of the outer particles (alone they allow " + num(surface) +
+         " s; both scale with S_a, radiation with T^3 too). Use a time step below " + num(0.9 * limit) +
+         " s, or a smaller [scaling] area_scaling (S_a = " + num(scaling.area) + " now" +
+         (sc.scaling.area_scaling > 0 ? "" : ", d_num/d_exp") + ").";
+  else
+    m += "What binds: conduction through the necks (the surface terms alone would allow " +
+         (std::isfinite(surface) ? num(surface) + " s" : std::string("any step")) +
+         "; conduction scales with S_l). Use a time step below " + num(0.9 * limit) + " s, or a smaller [scaling] length_scaling" +
+         " (S_l = " + num(scaling.length) + " now" + (sc.scaling.length_scaling > 0 ? "" : ", (d_num/d_exp)^2") + ").";
+  throw tms::InstabilityError(m);
+}
+
+}  // namespace fire
