@@ -7,11 +7,17 @@
 
 #include <doctest/doctest.h>
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include <unistd.h>
 
 #include "../../examples/fast_firing/fire_run.hpp"
 #if __has_include(<CLI/CLI.hpp>)
@@ -64,6 +70,53 @@ inline std::filesystem::path scenario(const std::filesystem::path& d) {
                          "[output]\nseries_interval = 0.05\nprofile_times = [0.3]\nvtu_interval = 0.2\n"
                          "csv_interval = 40\ncheckpoint_interval = 0.25\nprobe_count = 3\nplots = false\n");
   return d / "short.toml";
+}
+
+
+namespace fs = std::filesystem;
+
+inline Result run_loud(fire::Options o) {  // as tms_test_fire::run(), with the report on err
+  std::ostringstream out, err;
+  o.out = &out;
+  o.err = &err;
+  const int code = fire::run(o);
+  return {code, out.str(), err.str()};
+}
+
+inline fire::Options options(const fs::path& scenario, const fs::path& out, std::vector<std::string> sets = {}) {
+  fire::Options o;
+  o.scenario_file = scenario.string();
+  o.out_dir = out.string();
+  o.sets = std::move(sets);
+  return o;
+}
+
+inline bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+// Every file of a folder, name -> bytes.
+inline std::map<std::string, std::string> files_of(const fs::path& d) {
+  std::map<std::string, std::string> m;
+  for (const auto& e : fs::directory_iterator(d))
+    if (e.is_regular_file()) m[e.path().filename().string()] = tms::read_file(e.path());
+  return m;
+}
+
+// True if some output file holds a non-finite number ("nan", "inf").
+inline bool has_non_finite(const fs::path& d) {
+  for (const auto& [name, text] : files_of(d)) {
+    if (name.ends_with(".bin")) continue;
+    std::string lower;
+    for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (contains(lower, "nan") || contains(lower, "inf")) return true;
+  }
+  return false;
+}
+
+// A pid no process has now (for a temporary "left by a killed run").
+inline long dead_pid() {
+  for (long pid = 4194000; pid > 1000; --pid)
+    if (::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) return pid;
+  return 0;
 }
 
 }  // namespace tms_test_fire
