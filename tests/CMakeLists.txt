@@ -41,6 +41,9 @@ endif()
 
 add_subdirectory(headers)
 
+# tms-fire as a process: SIGKILL/SIGTERM/SIGHUP and resume, fuzzed input (tests/app/CMakeLists.txt).
+add_subdirectory(app)
+
 # The installed package, used as an outside project would (find_package(tms) + tms::openmp).
 if(TMS_INSTALL)
   add_test(NAME tms_install_consumer
