@@ -134,7 +134,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
     st.pores = gb.pores;
     plan.unscaled_radius = gb.unscaled_radius;
   }
-  if (!(st.numerical_diameter > 0)) st.numerical_diameter = numerical_diameter(sc, green);  // (0 in a 0.1.0 checkpoint)
+  if (!resuming) st.numerical_diameter = numerical_diameter(sc, green);  // a resumed run keeps the green body's
   plan.particles = green.size();
   for (auto f : green.flags) plan.outer += (f & tms::flag::outer) != 0;
   plan.pores = st.pores.size();
@@ -154,17 +154,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   sim.set_environment([furnace](double t) { return furnace.temperature(t); });
   if (!resuming && !generated) check_read_body(sim, sc.sample.file);
   check_heat_step<Heat>(sim, heat, sc, plan.scaling, sim.environment_temperature());
-  {  // the time scales (tms/contact/timescales.hpp refuses an unstable step with the numbers)
-    const auto recs = sim.contacts();
-    for (double r : green.radius) plan.mean_radius += r;
-    plan.mean_radius /= static_cast<double>(green.size());
-    for (const auto& c : recs)
-      if (c.overlap > plan.green_overlap) plan.green_overlap = c.overlap;
-    if (!(plan.green_overlap > 0)) plan.green_overlap = 1e-3 * plan.mean_radius;
-    plan.green_overlap = std::min(plan.green_overlap, 0.5 * plan.mean_radius);
-    plan.thermal_limit = sim.max_stable_heat_step();
-    add_time_scales(plan, sc);
-  }
+  measure(plan, sc, sim, green);
   if (!resuming) {  // the reference of every series row: the sample's size and solid volume now
     st.reference.initial = tms::sample_dimensions(sim);
     st.reference.initial_density = tms::solid_volume(sim.particles(), sim.contacts()) / st.reference.initial.volume;

@@ -4,6 +4,7 @@
 // what binds (conduction through the necks, or radiation and convection at the surface).
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -117,6 +118,21 @@ inline tms::TimeScaleInput time_scale_input(const tms::Scenario& sc, const Plan&
 
 // The time scales; throws std::invalid_argument (from the report) if the step is unstable.
 inline void add_time_scales(Plan& p, const tms::Scenario& sc) { p.time_scales = tms::time_scales(make_law(sc), time_scale_input(sc, p)).text; }
+
+// What the simulation tells of the sample: its mean radius, its largest green overlap (the time-scale
+// report's delta_0, at most half the radius), the heat-step limit; then the time scales, which refuse
+// a step above the elastic limit (std::invalid_argument).
+template <class Sim>
+void measure(Plan& p, const tms::Scenario& sc, Sim& sim, const tms::ParticleSet& green) {
+  for (double r : green.radius) p.mean_radius += r;
+  p.mean_radius /= static_cast<double>(green.size());
+  for (const auto& c : sim.contacts())
+    if (c.overlap > p.green_overlap) p.green_overlap = c.overlap;
+  if (!(p.green_overlap > 0)) p.green_overlap = 1e-3 * p.mean_radius;
+  p.green_overlap = std::min(p.green_overlap, 0.5 * p.mean_radius);
+  p.thermal_limit = sim.max_stable_heat_step();
+  add_time_scales(p, sc);
+}
 
 // The dry run's output: the resolved scenario, then the derived numbers as TOML comments.
 inline std::string dry_run_report(const std::string& resolved, const tms::Scenario& sc, const Plan& p) {

@@ -97,7 +97,7 @@ struct RunState {
     for (auto& e : snapshots) e.time = b.get_double(), e.file = b.get_string();
     pores.resize(b.get_u64());
     for (auto& p : pores) p.centre.x = b.get_double(), p.centre.y = b.get_double(), p.centre.z = b.get_double(), p.radius = b.get_double();
-    numerical_diameter = b.pos < b.bytes.size() ? b.get_double() : 0.0;  // 0: a checkpoint of tms-fire 0.1.0 before it was kept
+    numerical_diameter = b.get_double();
   }
 };
 
