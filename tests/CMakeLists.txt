@@ -42,6 +42,9 @@ endif()
 
 add_subdirectory(headers)
 
+# tms-fire as a process: SIGKILL/SIGTERM/SIGHUP and resume, fuzzed input (tests/app/CMakeLists.txt).
+add_subdirectory(app)
+
 # The installed package, used as an outside project would: find_package(tms) + tms::openmp, and the
 # optional components this build has (tms::benchmark, tms::toml), each asked for by COMPONENTS.
 if(TMS_INSTALL)
