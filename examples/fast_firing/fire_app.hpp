@@ -85,10 +85,10 @@ void check_read_body(const Sim& sim, const std::string& file) {
 
 // `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
 // scenario.resolved.toml and hashed into the checkpoint signature.
-template <class B, class Props>
+template <class B, class Props, int Powders>
 int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
-  using Heat = HeatModel<Props>;
-  using Sim = tms::Simulation<B, Law, Heat>;
+  using Heat = HeatModel<PropertiesOf<Props, Powders>>;
+  using Sim = tms::Simulation<B, Law, Heat, tms::Materials<Powders>>;
   std::ostream& err = *opt.err;
   const bool resuming = !opt.resume_dir.empty();
 
@@ -140,16 +140,17 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   plan.pores = st.pores.size();
   plan.numerical_diameter = st.numerical_diameter;
   plan.scaling = sc.thermal_scaling(plan.numerical_diameter);
-  const auto heat = make_heat<Props>(sc, plan.scaling);
+  const auto heat = make_heat<Props, Powders>(sc, plan.scaling);
   tms::SimulationConfig cfg;
   cfg.time_step = plan.dt;
   cfg.density = sc.material.density;
+  if constexpr (Powders == 2) cfg.material_densities = {sc.material.density, sc.powder2.density};
   cfg.mass_scale = sc.scaling.mass_scale;
   cfg.skin = sc.time.skin;
   cfg.check_heat_stability = false;  // check_heat_step: the same check, with advice in the scenario's keys
   const tms::FurnaceProgram furnace = make_furnace(sc);
   cfg.environment_temperature = furnace.temperature(resuming ? cp.time : 0.0);
-  const Law::Params law = make_law(sc);
+  const auto law = make_laws<Powders>(sc);
   Sim sim = resuming ? Sim(backend, cp, law, heat, cfg) : Sim(backend, green, law, heat, cfg);
   sim.set_environment([furnace](double t) { return furnace.temperature(t); });
   if (!resuming && !generated) check_read_body(sim, sc.sample.file);
@@ -182,10 +183,16 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   return run.run();
 }
 
+// The simulation's type from the scenario: the properties (alumina correlations or constants) and one
+// powder or two ([powder2] volume_fraction > 0: tms::Materials<2>).
 template <class B>
 int run_backend(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
-  if (sc.material.properties == "constant") return run_with<B, tms::ConstantProperties>(backend, opt, sc, resolved);
-  return run_with<B, tms::AluminaProperties>(backend, opt, sc, resolved);
+  const bool two = sc.powder2.volume_fraction > 0;
+  if (sc.material.properties == "constant")
+    return two ? run_with<B, tms::ConstantProperties, 2>(backend, opt, sc, resolved)
+               : run_with<B, tms::ConstantProperties, 1>(backend, opt, sc, resolved);
+  return two ? run_with<B, tms::AluminaProperties, 2>(backend, opt, sc, resolved)
+             : run_with<B, tms::AluminaProperties, 1>(backend, opt, sc, resolved);
 }
 
 }  // namespace fire

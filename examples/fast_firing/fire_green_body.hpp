@@ -136,6 +136,8 @@ GreenBody make_green_body(const B& backend, const tms::Scenario& s) {
     spec.radius_scale = a.radius_scale;
     if (a.relax_overlap > 0) spec.max_overlap = a.relax_overlap;
     spec.seed = static_cast<std::uint64_t>(a.seed);
+    spec.second_volume_fraction = s.powder2.volume_fraction;
+    spec.second_radius = s.powder2.particle_radius;
     tms::PackingReport pr;
     const auto t0 = std::chrono::steady_clock::now();
     try {
@@ -151,6 +153,13 @@ GreenBody make_green_body(const B& backend, const tms::Scenario& s) {
     rep << "generated " << pr.particles << " particles in " << detail::fixed("%.1f", wall) << " s (" << pr.iterations
         << " iterations): packing fraction " << detail::fixed("%.4f", pr.packing_fraction) << ", largest overlap "
         << detail::fixed("%.4f", 100 * pr.max_overlap_scaled) << " % of the diameter\n";
+    if (s.powder2.volume_fraction > 0) {
+      std::size_t second = 0;
+      for (int m : gb.particles.material) second += m == 1;
+      rep << "two powders: " << gb.particles.size() - second << " of R0 = " << tms::detail::format_number(a.particle_radius)
+          << " m (material 0), " << second << " of R0 = " << tms::detail::format_number(s.powder2.particle_radius)
+          << " m (material 1, " << detail::fixed("%.3g", 100 * s.powder2.volume_fraction) << " % of the solid volume)\n";
+    }
   }
   gb.particles.complete(s.furnace.initial_temperature);
   for (auto& T : gb.particles.temperature) T = s.furnace.initial_temperature;

@@ -45,10 +45,17 @@ template <class Props>
 using HeatModel = tms::Heat<Props, tms::Conduction, tms::Radiation, tms::Convection>;
 using Law = tms::TmsContact<>;
 using State = Law::State;
+// The thermal properties of a body of one powder (Props) or of two (Powders = 2: each its own, from
+// the same correlations or constants).
+template <class Props, int Powders>
+using PropertiesOf = std::conditional_t<Powders == 1, Props, tms::PerMaterial<Props, Props>>;
 
-inline Law::Params make_law(const tms::Scenario& s) {
+// The TMS law for a pair of materials with these elastic constants, and the scenario's others.
+inline Law::Params make_law(const tms::Scenario& s, double E_i, double nu_i, double E_j, double nu_j) {
   Law::Params p = Law::make(s.material.youngs_modulus, s.material.poisson_ratio, s.contact.restitution, s.contact.friction,
                             s.sintering.minimum_temperature, s.sintering.max_neck_ratio);
+  p.elastic = tms::HertzMindlin::make(E_i, nu_i, E_j, nu_j, s.contact.restitution, s.contact.friction);
+  p.repulsion = tms::HertzRepulsion::make(p.elastic, s.sintering.max_neck_ratio);
   auto& k = p.sintering;
   k.alpha = s.sintering.alpha;
   k.beta = s.sintering.beta;
@@ -60,13 +67,33 @@ inline Law::Params make_law(const tms::Scenario& s) {
   tms::validate(p);
   return p;
 }
+inline Law::Params make_law(const tms::Scenario& s) {
+  return make_law(s, s.material.youngs_modulus, s.material.poisson_ratio, s.material.youngs_modulus, s.material.poisson_ratio);
+}
+// Every pair of the body's powders (PairTable, tms/core/materials.hpp): [material] is powder 0,
+// [powder2] powder 1; a mixed pair has the mixed E* and G*.
+template <int Powders>
+tms::PairTable<Law::Params, Powders> make_laws(const tms::Scenario& s) {
+  if constexpr (Powders == 1) {
+    return make_law(s);
+  } else {
+    const double E[2] = {s.material.youngs_modulus, s.powder2.youngs_modulus};
+    const double nu[2] = {s.material.poisson_ratio, s.powder2.poisson_ratio};
+    return tms::PairTable<Law::Params, Powders>::mixed([&](int a, int b) { return make_law(s, E[a], nu[a], E[b], nu[b]); });
+  }
+}
 
-template <class Props>
-typename HeatModel<Props>::Params make_heat(const tms::Scenario& s, const tms::Scenario::ThermalScaling& scaling) {
-  typename HeatModel<Props>::Params h;
+template <class Props, int Powders = 1>
+typename HeatModel<PropertiesOf<Props, Powders>>::Params make_heat(const tms::Scenario& s,
+                                                                   const tms::Scenario::ThermalScaling& scaling) {
+  typename HeatModel<PropertiesOf<Props, Powders>>::Params h;
   if constexpr (std::is_same_v<Props, tms::ConstantProperties>) {
-    h.properties.heat_capacity = s.material.heat_capacity;
-    h.properties.conductivity = s.material.conductivity;
+    if constexpr (Powders == 1) {
+      h.properties = {s.material.heat_capacity, s.material.conductivity};
+    } else {
+      h.properties.template material<0>() = {s.material.heat_capacity, s.material.conductivity};
+      h.properties.template material<1>() = {s.powder2.heat_capacity, s.powder2.conductivity};
+    }
   }
   auto& c = h.template mechanism<tms::Conduction>();
   c.length_scaling = scaling.length;

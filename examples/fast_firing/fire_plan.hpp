@@ -164,7 +164,9 @@ void check_heat_step(Sim& sim, const typename Heat::Params& heat, const tms::Sce
   const tms::ParticleSet p = sim.particles();
   double surface = HUGE_VAL;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    const double C = sc.material.density * tms::sphere_volume(p.radius[i]) * Heat::heat_capacity(heat, p.temperature[i]);
+    const int m = p.material[i];
+    const double rho = m == 1 ? sc.powder2.density : sc.material.density;
+    const double C = rho * tms::sphere_volume(p.radius[i]) * Heat::heat_capacity(heat, m, p.temperature[i]);
     const double G =
         Heat::particle_conductance(heat, tms::SurfaceContext{p.radius[i], p.temperature[i], environment_temperature, p.flags[i]});
     if (G > 0) surface = std::min(surface, C / G);

@@ -45,6 +45,7 @@
 #include "tms/thermal/properties.hpp"
 #include "tms/thermal/radiation.hpp"
 #include "tms/thermal/similarity.hpp"
+#include "tms/sample/container.hpp"
 #include "tms/sample/defects.hpp"
 #include "tms/sample/outer_layer.hpp"
 #include "tms/sample/packing.hpp"

@@ -7,11 +7,14 @@
 
 #include <doctest/doctest.h>
 
+#include "support/approx.hpp"
+
 #include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <map>
 #include <sstream>
 #include <string>
@@ -145,11 +148,11 @@ TEST_CASE("tms-fire: a short run writes every output, consistently") {
   std::sscanf(last.c_str(), "%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2],
               &v[3], &v[4], &v[5], &v[6], &v[7], &v[8], &v[9], &v[10], &v[11], &v[12], &v[13], &v[14], &v[15], &v[16], &v[17],
               &v[18]);
-  CHECK(v[0] == doctest::Approx(0.6));
-  CHECK(v[1] == doctest::Approx(1623.15));
+  CHECK(v[0] == tms_test::rel(0.6));
+  CHECK(v[1] == tms_test::rel(1623.15));
   CHECK(v[3] > v[2]);                   // surface hotter than centre
   CHECK(v[2] > 298.15);                 // the centre has started to heat
-  CHECK(v[9] == doctest::Approx(6 * 0.6).epsilon(0.5));  // lattice coordination (surface particles have fewer)
+  CHECK(v[9] == tms_test::rel(6 * 0.6).epsilon(0.5));  // lattice coordination (surface particles have fewer)
   // the resolved scenario reruns to the same scenario
   const tms::Scenario a = tms::read_scenario(d / "out" / "scenario.resolved.toml");
   CHECK(a.time.time_step == 5e-3);
@@ -288,5 +291,43 @@ TEST_CASE("tms-fire: the command line takes options before and after the scenari
   CHECK(parse({"--help"}, help, err) == 0);
 }
 #endif
+
+TEST_CASE("tms-fire: a body of two powders (tms::Materials<2>): the coarse powder is generated, stored and drawn") {
+  namespace fs = std::filesystem;
+  const fs::path d = tms_test_fire::dir("two-powders");
+  tms::write_file_atomic(d / "two.toml",
+                         "[sample]\ndiameter = 1.6e-6\nheight = 1.6e-6\npacking_fraction = 0.5\nouter_layer = 'shell'\n"
+                         "[powder2]\nvolume_fraction = 0.4\nparticle_radius = 1.5e-7\ndensity = 6050\nyoungs_modulus = 2.1e11\n"
+                         "[scaling]\nexperimental_diameter = 5e-3\n[furnace]\nhold_time = 0.1\n[time]\ntime_step = 5e-3\n"
+                         "[output]\nseries_interval = 0.05\nvtu_interval = 0.1\ncheckpoint_interval = 0.1\nprobe_count = 3\n"
+                         "profile_times = []\nplots = false\n");
+  fire::Options o;
+  o.scenario_file = (d / "two.toml").string();
+  o.out_dir = (d / "out").string();
+  o.threads = 2;
+  const auto r = tms_test_fire::run(o);
+  INFO(r.err);
+  REQUIRE(r.code == 0);
+  // The last snapshot draws the materials; the checkpoint resumes (the same scenario, two materials).
+  std::string last;
+  for (const auto& e : fs::directory_iterator(d / "out"))
+    if (e.path().extension() == ".vtu" && e.path().filename().string() > last) last = e.path().filename().string();
+  std::ifstream in(d / "out" / last);
+  std::stringstream text;
+  text << in.rdbuf();
+  CHECK(text.str().find("Name=\"material\"") != std::string::npos);
+  const auto cp = tms::read_checkpoint<fire::State>(d / "out" / "checkpoint.bin");
+  std::size_t coarse = 0;
+  for (int m : cp.particles.material) coarse += m == 1;
+  CHECK(coarse > 0);
+  CHECK(coarse < cp.particles.size());
+  // A second powder in a read body is refused with the keys to change.
+  fire::Options bad = o;
+  bad.out_dir = (d / "bad").string();
+  bad.sets = {"sample.source=file", "sample.file=x.csv"};
+  const auto b = tms_test_fire::run(bad);
+  CHECK(b.code == fire::exit_usage);
+  CHECK(b.err.find("[powder2] volume_fraction") != std::string::npos);
+}
 
 #endif

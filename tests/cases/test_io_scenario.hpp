@@ -6,6 +6,10 @@
 #if !defined(__CUDACC__) && __has_include(<toml++/toml.h>)
 
 #include <doctest/doctest.h>
+#include <sstream>
+#include <fstream>
+
+#include "support/approx.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -51,8 +55,8 @@ TEST_CASE("scenario: MODEL.md defaults and an exact round trip through the resol
   CHECK(s.time.time_step == 1e-3);
   CHECK(s.total_time() == 1200.0);
   // the paper's similarity factors (MODEL.md 5): 22 um for 20 mm
-  CHECK(s.area_scaling() == doctest::Approx(1.1e-3).epsilon(1e-12));
-  CHECK(s.length_scaling() == doctest::Approx(1.21e-6).epsilon(1e-12));
+  CHECK(s.area_scaling() == tms_test::rel(1.1e-3).epsilon(1e-12));
+  CHECK(s.length_scaling() == tms_test::rel(1.21e-6).epsilon(1e-12));
 
   tms::Scenario t = s;
   t.furnace.heating_rate = 250;
@@ -66,7 +70,7 @@ TEST_CASE("scenario: MODEL.md defaults and an exact round trip through the resol
   CHECK(u.time.time_step == t.time.time_step);
   CHECK(u.output.profile_times == t.output.profile_times);
   CHECK(u.sample.file == (dir / t.sample.file).lexically_normal().string());  // relative to the scenario
-  CHECK(u.ramp_time() == doctest::Approx((1623.15 - 298.15) / 250));
+  CHECK(u.ramp_time() == tms_test::rel((1623.15 - 298.15) / 250));
   u.sample.file.clear();
   t.sample.file.clear();
   CHECK(tms::scenario_to_toml(u) == tms::scenario_to_toml(t));
@@ -216,4 +220,15 @@ TEST_CASE("checkpoint files: bit-exact round trip, and every bad file is refused
     CHECK_THROWS_WITH_AS(tms::read_checkpoint<State>(f), doctest::Contains("another contact law"), std::runtime_error);
 }
 
+
+TEST_CASE("scenario: docs/fast_firing.md's key table is the one the key list makes") {
+  const auto doc = std::filesystem::path(__FILE__).parent_path() / ".." / ".." / "docs" / "fast_firing.md";
+  std::ifstream in(doc);
+  REQUIRE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string table = tms::scenario_reference_table();
+  CHECK_MESSAGE(text.str().find(table) != std::string::npos,
+                "docs/fast_firing.md's key table differs from tms::scenario_reference_table(): paste the table printed by it");
+}
 #endif

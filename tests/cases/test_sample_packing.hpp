@@ -19,6 +19,7 @@
 
 #include "tms/analysis/coordination.hpp"
 #include "tms/analysis/fabric.hpp"
+#include "tms/analysis/density.hpp"
 #include "tms/sample/packing.hpp"
 
 namespace tms_test_green {
@@ -170,6 +171,41 @@ TEST_CASE_TEMPLATE("packing: box and sphere containers, log-normal sizes", B, TM
     CHECK(ln.front() >= std::log(0.5) - 1e-12);
     CHECK(ln.back() <= std::log(2.0) + 1e-12);
   }
+}
+
+TEST_CASE_TEMPLATE("packing: two powders take their shares of the solid volume, mixed, each with its material", B,
+                   TMS_TEST_BACKENDS) {
+  tms::PackingSpec spec;
+  spec.radius = 1e-7;
+  spec.second_radius = 2e-7;
+  spec.second_volume_fraction = 0.3;
+  spec.packing_fraction = 0.55;
+  spec.container = tms::Container::cylinder(2e-6, 4e-6);
+  tms::PackingReport report;
+  const tms::ParticleSet p = tms::generate_packing(B{}, spec, &report);
+  double v[2] = {0, 0};
+  std::size_t count[2] = {0, 0};
+  bool sizes_ok = true, inside = true;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const int m = p.material[i];
+    REQUIRE((m == 0 || m == 1));
+    sizes_ok = sizes_ok && p.radius[i] == (m == 0 ? spec.radius : spec.second_radius) * spec.radius_scale;
+    inside = inside && spec.container.contains(p.position[i], p.radius[i], 1e-12);
+    v[m] += tms::sphere_volume(p.radius[i]);
+    ++count[m];
+  }
+  CHECK(sizes_ok);
+  CHECK(inside);
+  // The second powder's share of the solid volume, to one particle of its count.
+  const double share = v[1] / (v[0] + v[1]), one = tms::sphere_volume(spec.second_radius * spec.radius_scale) / (v[0] + v[1]);
+  CHECK(std::abs(share - 0.3) <= one);
+  CHECK(report.packing_fraction == tms_test::rel(0.55).epsilon(0.01));
+  // Mixed: each half of the cylinder (by height) holds a share of the coarse powder near the whole's.
+  double v_low[2] = {0, 0};
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.position[i].z < 2e-6) v_low[p.material[i]] += tms::sphere_volume(p.radius[i]);
+  CHECK(v_low[1] / (v_low[0] + v_low[1]) == tms_test::rel(0.3).epsilon(0.25));
+  MESSAGE(count[0] << " fine and " << count[1] << " coarse particles, coarse share " << share);
 }
 
 TEST_CASE("packing: a bad spec is rejected with the parameter's name") {

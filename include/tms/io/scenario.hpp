@@ -57,6 +57,19 @@ struct Scenario {
     double heat_capacity = 767.0;     // c_p for properties = "constant" [J/(kg K)]
     double conductivity = 32.9;       // kappa for properties = "constant" [W/(m K)]
   } material;
+  // A second powder mixed into the green body (tms::Materials<2>): its share of the solid volume, its
+  // particle radius and its constants. 0: one powder. Thermal properties: with [material] properties =
+  // "alumina" both powders follow the alumina correlations; with "constant" each has its own c_p, kappa.
+  // Mixed pairs take the mixed E* and G* (A.10, A.11); the sintering constants are [sintering]'s.
+  struct Powder2 {
+    double volume_fraction = 0.0;     // share of the solid volume [-]
+    double particle_radius = 2e-7;    // R0 of the second powder before the radius scaling [m]
+    double density = 3950.0;          // rho [kg/m^3]
+    double youngs_modulus = 3.8e11;   // E [Pa]
+    double poisson_ratio = 0.23;      // nu
+    double heat_capacity = 767.0;     // c_p when [material] properties = "constant" [J/(kg K)]
+    double conductivity = 32.9;       // kappa when [material] properties = "constant" [W/(m K)]
+  } powder2;
   struct Contact {
     double restitution = 0.1;         // e
     double friction = 0.5;            // mu (< 0: no Coulomb limit)
@@ -256,6 +269,14 @@ void visit_fields(Scenario& s, F&& f) {
   str("material", "properties", &m.properties, "alumina|constant", "c_p(T), kappa(T): alumina correlations (1, 2) or constants");
   num("material", "heat_capacity", &m.heat_capacity, "J/(kg K)", 10, 1e4, false, false, "c_p when properties = \"constant\"");
   num("material", "conductivity", &m.conductivity, "W/(m K)", 1e-3, 3000, false, false, "kappa when properties = \"constant\" (solids: aerogel to diamond)");
+  auto& q = s.powder2;
+  num("powder2", "volume_fraction", &q.volume_fraction, "", 0, 0.9, false, false, "share of the solid volume made of a second powder (0: one powder)");
+  num("powder2", "particle_radius", &q.particle_radius, "m", 1e-9, 1e-3, false, false, "its particle radius R0 before the radius scaling");
+  num("powder2", "density", &q.density, "kg/m^3", 100, 30000, false, false, "its true density");
+  num("powder2", "youngs_modulus", &q.youngs_modulus, "Pa", 1e6, 1.2e12, false, false, "its Young's modulus (mixed pairs: E* of A.10)");
+  num("powder2", "poisson_ratio", &q.poisson_ratio, "", -1, 0.5, true, true, "its Poisson's ratio");
+  num("powder2", "heat_capacity", &q.heat_capacity, "J/(kg K)", 10, 1e4, false, false, "its c_p when [material] properties = \"constant\"");
+  num("powder2", "conductivity", &q.conductivity, "W/(m K)", 1e-3, 3000, false, false, "its kappa when [material] properties = \"constant\"");
   auto& c = s.contact;
   num("contact", "restitution", &c.restitution, "", 0, 1, true, false, "coefficient of restitution e (Hertz-Mindlin)");
   num("contact", "friction", &c.friction, "", -1, 10, false, false, "Coulomb friction mu (< 0: no limit)");
@@ -304,7 +325,7 @@ void visit_fields(Scenario& s, F&& f) {
 }
 
 inline std::vector<std::string> scenario_sections() {
-  return {"sample", "material", "contact", "sintering", "heat", "scaling", "furnace", "time", "output"};
+  return {"sample", "material", "powder2", "contact", "sintering", "heat", "scaling", "furnace", "time", "output"};
 }
 
 namespace detail {

@@ -48,6 +48,18 @@ inline void validate_scenario(const Scenario& sc, const std::string& where) {
       fail("[time] skin = " + format_number(sc.time.skin) + " m must be below the particle radius [sample] particle_radius = " +
            format_number(a.particle_radius) + " m (a wider skin lists far more pairs than touch; 0: automatic)");
   }
+  const auto& q = sc.powder2;
+  if (q.volume_fraction > 0) {
+    if (a.source == "file")
+      fail("[powder2] volume_fraction = " + format_number(q.volume_fraction) + ": a second powder is mixed into generated "
+           "bodies only ([sample] source = \"generate\"); for a read body set it to 0");
+    if (a.source == "generate" && (a.diameter < 4 * q.particle_radius || a.height < 4 * q.particle_radius))
+      fail("[sample] diameter and height must each be at least 4 radii of the second powder ([powder2] particle_radius = " +
+           format_number(q.particle_radius) + " m)");
+    if (sc.time.skin >= q.particle_radius)
+      fail("[time] skin = " + format_number(sc.time.skin) + " m must be below the second powder's [powder2] particle_radius = " +
+           format_number(q.particle_radius) + " m");
+  }
   if (a.defect_radius_min > a.defect_radius_max)
     fail("[sample] defect_radius_min = " + format_number(a.defect_radius_min) + " m must not exceed defect_radius_max = " +
          format_number(a.defect_radius_max) + " m");

@@ -4,6 +4,7 @@
 // filter (sphere, scale by "radius", factor 2) to see spheres. Host only; files written atomically.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdio>
 #include <filesystem>
@@ -57,7 +58,8 @@ inline void vtu_vectors(std::string& out, const char* name, std::size_t n, const
 
 // The VTU text of one snapshot: the points (positions), then a data array per field of the particle
 // fields' list that is marked for VTU (tms/core/fields.hpp: radius, velocity, temperature, the flags bit
-// by bit as outer and defect), the observer fields of `f`, and every user field of the set
+// by bit as outer and defect; the material ids where any is not 0), the observer fields of `f`, and every
+// user field of the set
 // (ParticleSet::fields: one array, 1 or 3 components, named after the field).
 inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
   const std::size_t n = p.size();
@@ -96,6 +98,9 @@ inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
       }
     }
   });
+  // The material ids where there is more than one (a body of two powders).
+  if (p.material.size() == n && std::any_of(p.material.begin(), p.material.end(), [](int m) { return m != 0; }))
+    detail::vtu_scalars(out, "material", "Int32", n, [&](std::size_t i) { return p.material[i]; });
   if (f.coordination.size() == n)
     detail::vtu_scalars(out, "coordination", "Float64", n, [&](std::size_t i) { return f.coordination[i]; });
   if (f.neck_ratio.size() == n)

@@ -35,6 +35,7 @@
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
 #include "tms/neighbor/verlet_list.hpp"
+#include "tms/sample/container.hpp"
 
 namespace tms {
 
@@ -62,143 +63,6 @@ inline constexpr std::uint64_t stream_pore = 3;
 
 }  // namespace detail
 
-// The vessel a packing fills. Plain data (copied into kernels). Shapes:
-//   cylinder: axis z through x = y = 0, 0 <= z <= height (as /work/shared/data's packed beds);
-//   box:      lower <= x <= upper;
-//   sphere:   |x - centre| <= radius.
-struct Container {
-  enum class Shape { cylinder, box, sphere };
-  Shape shape = Shape::cylinder;
-  double radius = 0;  // cylinder and sphere [m]
-  double height = 0;  // cylinder [m]
-  Vec3 lower, upper;  // box corners [m]
-  Vec3 centre;        // sphere centre [m]
-
-  static Container cylinder(double radius, double height) {
-    Container c;
-    c.shape = Shape::cylinder;
-    c.radius = radius;
-    c.height = height;
-    return c;
-  }
-  static Container box(const Vec3& lower, const Vec3& upper) {
-    Container c;
-    c.shape = Shape::box;
-    c.lower = lower;
-    c.upper = upper;
-    return c;
-  }
-  static Container sphere(const Vec3& centre, double radius) {
-    Container c;
-    c.shape = Shape::sphere;
-    c.centre = centre;
-    c.radius = radius;
-    return c;
-  }
-
-  double volume() const {
-    switch (shape) {
-      case Shape::cylinder: return std::numbers::pi * radius * radius * height;
-      case Shape::box: return (upper.x - lower.x) * (upper.y - lower.y) * (upper.z - lower.z);
-      case Shape::sphere: return 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
-    }
-    return 0;
-  }
-  // The largest radius of a sphere that fits inside (half the smallest extent).
-  double inner_size() const {
-    switch (shape) {
-      case Shape::cylinder: return std::min(radius, 0.5 * height);
-      case Shape::box:
-        return 0.5 * std::min({upper.x - lower.x, upper.y - lower.y, upper.z - lower.z});
-      case Shape::sphere: return radius;
-    }
-    return 0;
-  }
-  // Throws std::invalid_argument unless the dimensions are finite and positive.
-  void validate(const char* who) const {
-    const auto bad = [&](const char* what, double v) {
-      throw std::invalid_argument(std::string(who) + ": container " + what + " must be finite and > 0, got " +
-                                  std::to_string(v) + " m");
-    };
-    switch (shape) {
-      case Shape::cylinder:
-        if (!(radius > 0) || !std::isfinite(radius)) bad("radius", radius);
-        if (!(height > 0) || !std::isfinite(height)) bad("height", height);
-        break;
-      case Shape::box: {
-        const Vec3 e = upper - lower;
-        if (!(e.x > 0) || !std::isfinite(e.x)) bad("extent along x (upper.x - lower.x)", e.x);
-        if (!(e.y > 0) || !std::isfinite(e.y)) bad("extent along y (upper.y - lower.y)", e.y);
-        if (!(e.z > 0) || !std::isfinite(e.z)) bad("extent along z (upper.z - lower.z)", e.z);
-        break;
-      }
-      case Shape::sphere:
-        if (!(radius > 0) || !std::isfinite(radius)) bad("radius", radius);
-        if (!std::isfinite(centre.x + centre.y + centre.z)) bad("centre", centre.x + centre.y + centre.z);
-        break;
-    }
-  }
-
-  // Does a sphere of radius r at x lie inside (within `slack` of the wall)?
-  TMS_HD TMS_INLINE bool contains(const Vec3& x, double r, double slack = 0) const {
-    switch (shape) {
-      case Shape::cylinder:
-        return std::sqrt(x.x * x.x + x.y * x.y) + r <= radius + slack && x.z - r >= -slack &&
-               x.z + r <= height + slack;
-      case Shape::box:
-        return x.x - r >= lower.x - slack && x.x + r <= upper.x + slack && x.y - r >= lower.y - slack &&
-               x.y + r <= upper.y + slack && x.z - r >= lower.z - slack && x.z + r <= upper.z + slack;
-      case Shape::sphere: return norm(x - centre) + r <= radius + slack;
-    }
-    return false;
-  }
-
-  // The nearest point to x where a sphere of radius r lies inside (x itself if it does).
-  TMS_HD TMS_INLINE Vec3 push_inside(Vec3 x, double r) const {
-    const auto clamp = [](double v, double lo, double hi) { return v < lo ? lo : (v > hi ? hi : v); };
-    switch (shape) {
-      case Shape::cylinder: {
-        const double rho = std::sqrt(x.x * x.x + x.y * x.y), rmax = radius - r;
-        if (rho > rmax) {
-          const double f = rmax / rho;
-          x.x *= f;
-          x.y *= f;
-        }
-        x.z = clamp(x.z, r, height - r);
-        return x;
-      }
-      case Shape::box:
-        return {clamp(x.x, lower.x + r, upper.x - r), clamp(x.y, lower.y + r, upper.y - r),
-                clamp(x.z, lower.z + r, upper.z - r)};
-      case Shape::sphere: {
-        const Vec3 d = x - centre;
-        const double rho = norm(d), rmax = radius - r;
-        return rho > rmax ? centre + (rmax / rho) * d : x;
-      }
-    }
-    return x;
-  }
-
-  // A point uniformly distributed where a sphere of radius r fits, from three uniform numbers in [0, 1).
-  TMS_HD TMS_INLINE Vec3 point(double u1, double u2, double u3, double r) const {
-    switch (shape) {
-      case Shape::cylinder: {
-        const double rho = (radius - r) * std::sqrt(u1), phi = 2.0 * std::numbers::pi * u2;
-        return {rho * std::cos(phi), rho * std::sin(phi), r + (height - 2.0 * r) * u3};
-      }
-      case Shape::box:
-        return {lower.x + r + (upper.x - lower.x - 2.0 * r) * u1, lower.y + r + (upper.y - lower.y - 2.0 * r) * u2,
-                lower.z + r + (upper.z - lower.z - 2.0 * r) * u3};
-      case Shape::sphere: {
-        const double rho = (radius - r) * std::cbrt(u1), c = 2.0 * u2 - 1.0, s = std::sqrt(1.0 - c * c),
-                     phi = 2.0 * std::numbers::pi * u3;
-        return centre + Vec3{rho * s * std::cos(phi), rho * s * std::sin(phi), rho * c};
-      }
-    }
-    return Vec3{};
-  }
-};
-
 // What to generate. Defaults are the paper's green body (MODEL.md 6) except the container, which has
 // no default: the paper's is Container::cylinder(11e-6, 22e-6) (1.16 million particles).
 struct PackingSpec {
@@ -215,6 +79,10 @@ struct PackingSpec {
   double step = 0.5;               // fraction of the gathered push applied per iteration
   double momentum = 0.97;          // fraction of the previous step carried over (0: steepest descent)
   double skin = 0.5;               // Verlet skin, in units of the largest radius
+  // A second powder (two materials, tms/core/materials.hpp): this share of the solid volume is spheres
+  // of radius second_radius (before scaling; monodisperse) with material id 1; 0: one powder.
+  double second_volume_fraction = 0;
+  double second_radius = 0;        // [m]
 };
 
 // What a generation did.
@@ -264,6 +132,11 @@ inline void validate_packing_spec(const PackingSpec& s) {
   need(s.max_iterations > 0, "max_iterations", static_cast<double>(s.max_iterations), ">= 1");
   need(s.radius * s.max_radius_ratio * s.radius_scale < s.container.inner_size(), "radius", s.radius,
        "a (scaled, largest) sphere must fit inside the container");
+  need(s.second_volume_fraction >= 0 && s.second_volume_fraction <= 0.9, "second_volume_fraction", s.second_volume_fraction,
+       "[0, 0.9] (0: one powder)");
+  if (s.second_volume_fraction > 0)
+    need(s.second_radius > 0 && s.second_radius * s.radius_scale < s.container.inner_size(), "second_radius", s.second_radius,
+         "> 0 m, and a (scaled) sphere of the second powder must fit inside the container");
 }
 
 // Interleaves the low 21 bits of three cell coordinates (Morton / Z order).
@@ -280,45 +153,61 @@ inline std::uint64_t morton3(std::uint32_t a, std::uint32_t b, std::uint32_t c) 
   return spread(a) | spread(b) << 1 | spread(c) << 2;
 }
 
+// The particles' sizes before scaling, and their materials (0, or 1 for a second powder).
+struct PackingSizes {
+  std::vector<double> radius;
+  std::vector<int> material;
+};
+
 // Radii before scaling: monodisperse, or a truncated log-normal (Box-Muller; particle i's k-th try uses
 // the counters 2 (i + k 2^32) and that + 1 of the radius stream), drawn until the spheres' volume reaches
-// phi0 V: the count is the one that brings the volume closest to the target.
-inline std::vector<double> packing_radii(const PackingSpec& s) {
+// phi0 V: the count is the one that brings the volume closest to the target. A second powder takes its
+// share of that volume with spheres of its radius, after the first powder's.
+inline PackingSizes packing_sizes(const PackingSpec& s) {
   const double phi0 = s.packing_fraction / (s.radius_scale * s.radius_scale * s.radius_scale);
   const double target = phi0 * s.container.volume();
-  const double v0 = 4.0 / 3.0 * std::numbers::pi * s.radius * s.radius * s.radius;
-  std::vector<double> r;
-  if (s.log_sigma == 0.0) {
-    const double n = std::round(target / v0);
-    if (!(n >= 1) || n > 2.0e9)
+  const double first = (1.0 - s.second_volume_fraction) * target, second = s.second_volume_fraction * target;
+  const auto monodisperse = [](double volume, double radius, std::vector<double>& r, bool at_least_one) {
+    const double n = std::round(volume / (4.0 / 3.0 * std::numbers::pi * radius * radius * radius));
+    if (!(n >= (at_least_one ? 1 : 0)) || n > 2.0e9)
       throw std::invalid_argument("tms::generate_packing: the container holds " + std::to_string(n) +
-                                  " particles at this packing fraction; allowed: 1 to 2e9");
-    r.assign(static_cast<std::size_t>(n), s.radius);
-    return r;
-  }
-  const double mu = std::log(s.radius);
-  double volume = 0;
-  for (std::uint64_t i = 0;; ++i) {
-    double ri = 0;
-    for (std::uint64_t k = 0;; ++k) {
-      if (k == 1000)
-        throw std::invalid_argument("tms::generate_packing: the truncation [min_radius_ratio, max_radius_ratio] "
-                                    "rejects almost every log-normal draw");
-      const double u1 = uniform01(s.seed, stream_radius, 2 * (i + (k << 32)));
-      const double u2 = uniform01(s.seed, stream_radius, 2 * (i + (k << 32)) + 1);
-      // Box-Muller
-      const double g = std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
-      ri = std::exp(mu + s.log_sigma * g);
-      if (ri >= s.min_radius_ratio * s.radius && ri <= s.max_radius_ratio * s.radius) break;
+                                  " particles of radius " + std::to_string(radius) + " m at this packing fraction; allowed: 1 to 2e9");
+    r.insert(r.end(), static_cast<std::size_t>(n), radius);
+  };
+  PackingSizes out;
+  std::vector<double>& r = out.radius;
+  if (s.log_sigma == 0.0) {
+    monodisperse(first, s.radius, r, true);
+  } else {
+    const double mu = std::log(s.radius);
+    double volume = 0;
+    for (std::uint64_t i = 0;; ++i) {
+      double ri = 0;
+      for (std::uint64_t k = 0;; ++k) {
+        if (k == 1000)
+          throw std::invalid_argument("tms::generate_packing: the truncation [min_radius_ratio, max_radius_ratio] "
+                                      "rejects almost every log-normal draw");
+        const double u1 = uniform01(s.seed, stream_radius, 2 * (i + (k << 32)));
+        const double u2 = uniform01(s.seed, stream_radius, 2 * (i + (k << 32)) + 1);
+        // Box-Muller
+        const double g = std::sqrt(-2.0 * std::log1p(-u1)) * std::cos(2.0 * std::numbers::pi * u2);
+        ri = std::exp(mu + s.log_sigma * g);
+        if (ri >= s.min_radius_ratio * s.radius && ri <= s.max_radius_ratio * s.radius) break;
+      }
+      const double vi = 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
+      if (volume + 0.5 * vi > first) break;
+      volume += vi;
+      r.push_back(ri);
+      if (r.size() > 2000000000u) throw std::invalid_argument("tms::generate_packing: more than 2e9 particles");
     }
-    const double vi = 4.0 / 3.0 * std::numbers::pi * ri * ri * ri;
-    if (volume + 0.5 * vi > target) break;
-    volume += vi;
-    r.push_back(ri);
-    if (r.size() > 2000000000u) throw std::invalid_argument("tms::generate_packing: more than 2e9 particles");
+    if (r.empty()) throw std::invalid_argument("tms::generate_packing: the container holds no particle");
   }
-  if (r.empty()) throw std::invalid_argument("tms::generate_packing: the container holds no particle");
-  return r;
+  out.material.assign(r.size(), 0);
+  if (s.second_volume_fraction > 0) {
+    monodisperse(second, s.second_radius, r, true);
+    out.material.resize(r.size(), 1);
+  }
+  return out;
 }
 
 // For every listed pair (i, j), at radii f R: delta = f (R_i + R_j) - |x_j - x_i|;
@@ -354,14 +243,17 @@ double packing_pair_pass(const B& backend, const VerletList<B>& list, const Vec3
 
 }  // namespace detail
 
-// Generates a green body on `backend`: positions and (scaled) radii; the other fields take
-// ParticleSet::complete()'s defaults (at rest, 298.15 K, material 0, no flags). Throws
+// Generates a green body on `backend`: positions, (scaled) radii and materials (1 for the second
+// powder's particles); the other fields take ParticleSet::complete()'s defaults (at rest, 298.15 K, no
+// flags). Throws
 // std::invalid_argument for a bad spec and std::runtime_error if the overlaps are not removed within
 // max_iterations (packing fraction too close to jamming for the container).
 template <Backend B>
 ParticleSet generate_packing(const B& backend, const PackingSpec& spec, PackingReport* report = nullptr) {
   detail::validate_packing_spec(spec);
-  std::vector<double> radius_host = detail::packing_radii(spec);
+  detail::PackingSizes sizes = detail::packing_sizes(spec);
+  std::vector<double> radius_host = std::move(sizes.radius);
+  std::vector<int> material_host = std::move(sizes.material);
   const std::size_t n = radius_host.size();
   const Container box = spec.container;
   const double scale = spec.radius_scale;
@@ -391,12 +283,15 @@ ParticleSet generate_packing(const B& backend, const PackingSpec& spec, PackingR
     std::sort(key.begin(), key.end());
     std::vector<Vec3> xs(n);
     std::vector<double> rs(n);
+    std::vector<int> ms(n);
     for (std::size_t k = 0; k < n; ++k) {
       xs[k] = position_host[key[k].second];
       rs[k] = radius_host[key[k].second];
+      ms[k] = material_host[key[k].second];
     }
     position_host.swap(xs);
     radius_host.swap(rs);
+    material_host.swap(ms);
   }
   // The skin must also cover the growth of the radii, so that the final list holds the scaled contacts.
   const double skin = std::max(spec.skin * rmax, 2.5 * (scale - 1.0) * rmax);
@@ -484,6 +379,7 @@ ParticleSet generate_packing(const B& backend, const PackingSpec& spec, PackingR
   ParticleSet out;
   out.position = to_host(backend, position);
   out.radius = radius_host;
+  out.material = material_host;
   double volume = 0;
   for (double& ri : out.radius) {
     ri *= scale;
