@@ -2,16 +2,8 @@
 // contact law with conduction, radiation and convection. Prints how far the sample has warmed.
 #include <cstdio>
 
-#include <tms/analysis/particle_sums.hpp>
 #include <tms/backend/openmp.hpp>  // or <tms/backend/cuda.hpp> and tms::Cuda under nvcc
-#include <tms/sample/outer_layer.hpp>
-#include <tms/sample/packing.hpp>
-#include <tms/thermal/conduction.hpp>
-#include <tms/thermal/convection.hpp>
-#include <tms/thermal/properties.hpp>
-#include <tms/thermal/radiation.hpp>
-#include <tms/thermal/similarity.hpp>
-#include <tms/tms.hpp>
+#include <tms/tms.hpp>             // every header of the physics and the core
 
 int main() {
   // 400 spheres of R0 = 0.1 um packed in a cylinder, radii then scaled by 1.015 (MODEL.md 6); 25 °C.
