@@ -3,6 +3,8 @@
 //     schedule (tms/core/schedule.hpp): the TMS contact law with regime switching (Hertz-Mindlin,
 //     sintering, sintering plus repulsion; implicit sintering viscosity) plus conduction through every
 //     contact with the alumina correlations, dt = 1e-3 s, S_m = 1.8e19;
+//   BM_TmsStep_TmsContact{Gather,Fused}_FloatOutputs: the same with the second storage layout
+//     (tms::SoAFloatOutputs: force, torque and heat flow kept in single precision);
 //   BM_RebuildCheck_VerletList: the largest-displacement reduction that decides a rebuild (every step);
 //   BM_PairPass_TmsContact, BM_GatherPass_Leapfrog: the two passes of the gather schedule;
 //   BM_FusedPass_TmsContact: the one pass of the fused schedule;
@@ -88,7 +90,8 @@ typename Law::Params law_params() {
 
 // SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %). Law and
 // Heat: the step's physics (the TMS law with conduction unless a breakdown variant takes a part out).
-template <class B, class Schedule, Phase phase, int SkinPercent = 0, class Law = TmsLaw, class Heat = TmsHeat>
+template <class B, class Schedule, Phase phase, int SkinPercent = 0, class Law = TmsLaw, class Heat = TmsHeat,
+          class Storage = tms::SoA<>>
 void tms_step(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
@@ -120,7 +123,7 @@ void tms_step(benchmark::State& state) {
     config.skin = 0.01 * SkinPercent * rmax;
   }
   const B backend = tms::bench::backend_with<B>(threads);
-  using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule>;
+  using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule, Storage>;
   Sim sim(backend, bed, law, heat, config);
   if constexpr (phase == Phase::step) {
     tms::bench::time_steps(state, sim, 1);
@@ -172,6 +175,10 @@ inline const bool registered = [] {
   };
   add("BM_TmsStep_TmsContactGather", &tms_step<B, GatherSchedule, Phase::step>);
   add("BM_TmsStep_TmsContactFused", &tms_step<B, FusedSchedule, Phase::step>);
+  // The second storage layout (tms/core/storage.hpp): the step's outputs in single precision.
+  using FloatOutputs = tms::SoAFloatOutputs<>;
+  add("BM_TmsStep_TmsContactGather_FloatOutputs", &tms_step<B, GatherSchedule, Phase::step, 0, TmsLaw, TmsHeat, FloatOutputs>);
+  add("BM_TmsStep_TmsContactFused_FloatOutputs", &tms_step<B, FusedSchedule, Phase::step, 0, TmsLaw, TmsHeat, FloatOutputs>);
   add("BM_RebuildCheck_VerletList", &tms_step<B, GatherSchedule, Phase::rebuild_check>);
   add("BM_PairPass_TmsContact", &tms_step<B, GatherSchedule, Phase::pair_pass>);
   add("BM_GatherPass_Leapfrog", &tms_step<B, GatherSchedule, Phase::gather_pass>);

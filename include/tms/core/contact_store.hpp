@@ -23,8 +23,9 @@ struct ContactStore {
   vec<state_type> state;     // per listed pair: the law's history (valid where the flag is live)
   vec<unsigned char> flag;   // per listed pair: StepPhysics::live_flag, damped_flag, heat_only_flag or 0
   vec<int> map;              // the last rebuild's map from new pairs to old ones
+  vec<double> conductance;   // per listed pair: G_ij of this step [W/K] (heat sub-stepping only)
 
-  std::size_t memory_bytes() const { return allocated_bytes(state, flag, map); }
+  std::size_t memory_bytes() const { return allocated_bytes(state, flag, map, conductance); }
 
   // At the start of a run: every pair on which the law acts gets initial_state(..., at_start = true).
   template <class List, class View>

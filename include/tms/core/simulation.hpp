@@ -31,6 +31,7 @@
 #include "tms/core/diagnostics.hpp"
 #include "tms/core/guard.hpp"
 #include "tms/core/heat_stability.hpp"
+#include "tms/core/heat_substeps.hpp"
 #include "tms/core/particle_arrays.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/policies.hpp"
@@ -56,7 +57,8 @@ class Simulation {
   using schedule_type = typename policies::schedule;
   using storage_type = typename policies::storage;
   using materials_type = typename policies::materials;
-  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type>;
+  using heat_integration_type = typename policies::heat_integration;
+  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type, heat_integration_type>;
   using state_type = typename law_type::State;
   using list_type = typename search_type::template list<B>;
   using arrays_type = ParticleArrays<B, storage_type>;
@@ -69,6 +71,11 @@ class Simulation {
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = physics_type::implicit;
   static constexpr bool heat_checked = physics_type::heat_checked;
+  // Heat on its own clock (tms::HeatSubsteps): the temperatures are sub-stepped after the step's pass.
+  static constexpr bool heat_substepped = heat_type::enabled && !physics_type::heat_in_pass;
+  static_assert(!heat_substepped || heat_type::pair_mechanisms_have_conductance,
+                "tms::HeatSubsteps integrates pair mechanisms through their conductance: every pair mechanism must "
+                "provide conductance(Params, ContactGeometry), with heat_into_i = conductance x (T_j - T_i)");
 
   // law: the law's parameters, one for every pair of materials or a table of them (tms/core/materials.hpp).
   Simulation(B backend, const ParticleSet& particles, law_table_type law, typename heat_type::Params heat = {},
@@ -105,6 +112,8 @@ class Simulation {
     if constexpr (integrator_type::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
+    if constexpr (heat_substepped)
+      substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
     time_ += config_.time_step;
     ++steps_;
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -150,11 +159,13 @@ class Simulation {
   static TMS_HD TMS_INLINE bool contact_live(unsigned char flag) { return physics_type::is_live(flag); }
   std::size_t neighbor_builds() const { return list_.build_count(); }
   engine_type& engine() { return engine_; }
+  // Heat on its own clock: the sub-steps taken (the last step's, the most, the mean) and the last limit.
+  const HeatSubstepStats& heat_substeps() const { return substepper_.stats(); }
   // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
     return particles_.memory_bytes() + list_.memory_bytes() + contacts_.memory_bytes() + engine_.memory_bytes() +
-           allocated_bytes(pair_conductance_, law_device_);
+           substepper_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
   }
 
   std::vector<ContactRecord<state_type>> contacts() const {
@@ -180,7 +191,7 @@ class Simulation {
   // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step,
   // and re-checks the heat step limit (c_p, kappa and the necks change it as the run goes).
   void guard() {
-    if constexpr (heat_checked)
+    if constexpr (heat_checked && !heat_substepped)
       if (config_.check_heat_stability) check_heat_step();
     if (largest_step_displacement(backend_, particles_.view(), config_.time_step) <= config_.max_step_displacement) return;
     report_instability(particles(), config_.time_step, config_.max_step_displacement, steps_, time_);
@@ -199,6 +210,7 @@ class Simulation {
     if (config_.skin <= 0.0) config_.skin = 0.25 * rmax;
     set_constants(heat);
     refresh_properties();
+    if constexpr (heat_substepped) substepper_.resize(particles_.size());
     rebuild(!restoring);
     if constexpr (heat_checked)
       if (config_.check_heat_stability) check_heat_step();
@@ -250,8 +262,20 @@ class Simulation {
                                   "; allowed: finite and >= 0 m");
   }
 
+  // The explicit update: dt below the limit. Heat on its own clock: the sub-steps it needs within the
+  // policy's bound (the first step's count; every step checks its own).
   void check_heat_step() {
     const double limit = max_stable_heat_step();
+    if constexpr (heat_substepped) {
+      if (limit > 0 && !(config_.time_step <= heat_integration_type::max_substeps * heat_integration_type::safety * limit))
+        throw InstabilityError("tms::Simulation: the heat equation needs " +
+                               std::to_string(config_.time_step / (heat_integration_type::safety * limit)) +
+                               " sub-steps of the step dt = " + std::to_string(config_.time_step) + " s (its stability limit " +
+                               "min_i C_i / sum_j G_ij is " + std::to_string(limit) + " s), more than the " +
+                               std::to_string(heat_integration_type::max_substeps) + " allowed: use a smaller time step" +
+                               heat_step_advice() + ".");
+      if (limit > 0) return;
+    }
     if (!(limit > 0)) {
       std::ostringstream s;
       s << "tms::Simulation: the heat equation has no positive stable time step at step " << steps_ << " (min_i C_i / "
@@ -302,7 +326,8 @@ class Simulation {
     if (at_start) contacts_.start(backend_, list_, particles_.view(), constants_);
     else contacts_.carry_over(backend_, list_);
     engine_.resize(n, list_.pair_count());
-    if constexpr (heat_checked)
+    if constexpr (physics_type::stores_conductance) contacts_.conductance.resize(list_.pair_count());
+    if constexpr (heat_checked && !heat_substepped)
       if (!at_start && config_.check_heat_stability) check_heat_step();
   }
 
@@ -315,6 +340,7 @@ class Simulation {
   list_type list_;
   contacts_type contacts_;
   engine_type engine_;
+  HeatSubstepper<physics_type, B, storage_type> substepper_;
   vec<double> pair_conductance_;               // max_stable_heat_step's G_ij
   vec<typename law_type::Params> law_device_;  // the law table on the backend (several materials)
   double time_ = 0.0, environment_temperature_ = 298.15;

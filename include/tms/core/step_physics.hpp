@@ -21,6 +21,7 @@
 #include "tms/core/materials.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
+#include "tms/thermal/heat_integration.hpp"
 #include "tms/thermal/heat_model.hpp"
 
 namespace tms {
@@ -33,7 +34,7 @@ struct PairActionCommon {
   Vec3 force;               // on j [N] (i gets the opposite)
   Vec3 torque_direction;    // n x F_t [N]: each particle's torque is -(R - delta/2) times this
   double half_overlap = 0;  // delta / 2 [m]
-  double heat = 0;          // heat flow from i to j [W]
+  double heat = 0;          // heat flow into i [W]; its conductance G_ij [W/K] when heat is sub-stepped
 };
 template <>
 struct PairActionCommon<true> : PairActionCommon<false> {
@@ -41,12 +42,14 @@ struct PairActionCommon<true> : PairActionCommon<false> {
 };
 }  // namespace detail
 
-template <class Law, class Heat, class Integ = Leapfrog, class Materials = SingleMaterial>
+template <class Law, class Heat, class Integ = Leapfrog, class Materials = SingleMaterial,
+          class HeatIntegrator = HeatInPairPass>
 struct StepPhysics {
   using law_type = Law;
   using heat_type = Heat;
   using integrator_type = Integ;
   using materials_type = Materials;
+  using heat_integration_type = HeatIntegrator;
   using state_type = typename Law::State;
   using law_params = typename Law::Params;
   using force_type = contact_force_t<Law>;
@@ -61,6 +64,11 @@ struct StepPhysics {
   static constexpr bool reads_material = materials > 1 || Heat::per_material;
   // The explicit heat update has a stability limit wherever some mechanism exchanges heat.
   static constexpr bool heat_checked = Heat::enabled && (Heat::has_pair_mechanisms || Heat::has_particle_mechanisms);
+  // The temperatures are updated in the step's pass (HeatInPairPass), or afterwards on their own clock
+  // (HeatSubsteps): then the pass stores each pair's conductance G_ij, in the action's `heat`, instead.
+  static constexpr bool heat_in_pass = HeatIntegrator::in_pair_pass;
+  static constexpr bool updates_temperature_in_pass = Heat::enabled && heat_in_pass;
+  static constexpr bool stores_conductance = Heat::enabled && !heat_in_pass && Heat::has_pair_mechanisms;
   using pair_parameters = PairParameters<law_params, materials>;
 
   // What every kernel of one step reads besides the particles, the list and the contact states.
@@ -229,7 +237,7 @@ struct StepPhysics {
       if (!active) s = Law::initial_state(law, g, false);
       const force_type f = Law::eval(law, g, s);
       set_force(a, f, g);
-      if constexpr (Heat::has_pair_mechanisms) a.heat = Heat::pair_heat(c.heat, g);
+      if constexpr (Heat::has_pair_mechanisms) a.heat = pair_heat_or_conductance(c, g);
       set_damping(a, f, g);
       return live_flag;
     } else {
@@ -244,7 +252,7 @@ struct StepPhysics {
         set_force(a, f, g);
         set_damping(a, f, g);
       }
-      if constexpr (Heat::has_pair_mechanisms) a.heat = heat_acts ? Heat::pair_heat(c.heat, g) : 0.0;
+      if constexpr (Heat::has_pair_mechanisms) a.heat = heat_acts ? pair_heat_or_conductance(c, g) : 0.0;
       return law_acts ? live_flag : heat_only_flag;
     }
   }
@@ -263,7 +271,7 @@ struct StepPhysics {
       if (is_first) sum.torque -= a.couple;
       else sum.torque += a.couple;
     }
-    if constexpr (Heat::has_pair_mechanisms) {
+    if constexpr (Heat::has_pair_mechanisms && heat_in_pass) {
       if (is_first) sum.heat += a.heat;
       else sum.heat -= a.heat;
     }
@@ -306,7 +314,7 @@ struct StepPhysics {
     const unsigned fl = p.flags[i];
     const double dt = c.dt;
     ParticleNext out{p.position[i], p.velocity[i], p.angular_velocity[i], p.temperature[i], p.conductivity[i]};
-    if constexpr (Heat::enabled) {
+    if constexpr (updates_temperature_in_pass) {
       if constexpr (Heat::has_particle_mechanisms)
         sum.heat += Heat::particle_heat(c.heat, SurfaceContext{R, out.T, c.environment_temperature, fl});
       const double T = out.T;
@@ -316,7 +324,7 @@ struct StepPhysics {
     }
     p.force[i] = sum.force;
     p.torque[i] = sum.torque;
-    p.heat_flow[i] = sum.heat;
+    if constexpr (heat_in_pass) p.heat_flow[i] = sum.heat;  // else the sub-steps write it
     if (!(fl & flag::fixed)) {
       const ParticleUpdate u{dt, p.mass[i], 0.4 * p.mass[i] * R * R, sum.force, sum.torque, sum.damping,
                              sum.damping_rhs};
@@ -351,6 +359,11 @@ struct StepPhysics {
   }
 
  private:
+  template <class G>
+  static TMS_HD TMS_INLINE double pair_heat_or_conductance(const Constants& c, const G& g) {
+    if constexpr (heat_in_pass) return Heat::pair_heat(c.heat, g);
+    else return Heat::pair_conductance(c.heat, g);
+  }
   static TMS_HD TMS_INLINE double law_range_of(const Constants& c) {
     if constexpr (law_gapped) return c.law_range;
     else return (void)c, 0.0;

@@ -302,7 +302,6 @@ inline std::string format_particle_csv(const ParticleSet& p) {
   std::string out;
   for (const auto& c : detail::csv_columns(user)) out += (out.empty() ? "" : ",") + c.name;
   out += '\n';
-  bool sized = true;
   for_each_field(CoreStateFields{}, [&](auto fld) {
     using F = decltype(fld);
     const auto size = F::of(p).size();
@@ -310,7 +309,6 @@ inline std::string format_particle_csv(const ParticleSet& p) {
       throw std::invalid_argument(std::string("tms::io::format_particle_csv: ParticleSet.") + F::name + " has " +
                                   std::to_string(size) + " entries for " + std::to_string(n) + " particles");
   });
-  (void)sized;
   out.reserve(out.size() + n * 160);
   for (std::size_t i = 0; i < n; ++i) {
     const auto bad = [&](const std::string& why) {

@@ -35,7 +35,8 @@ struct BasicFusedSchedule {
     using Contacts = ContactStore<B, Physics>;
     using state_type = typename Physics::state_type;
     using Constants = typename Physics::Constants;
-    static constexpr bool heat = Physics::heat_type::enabled;
+    static constexpr bool heat = Physics::updates_temperature_in_pass;  // else temperatures are the sub-steps'
+    static constexpr bool conductance = Physics::stores_conductance;
     template <class T>
     using vec = typename B::template vector<T>;
     template <class F>
@@ -77,10 +78,12 @@ struct BasicFusedSchedule {
       auto* w_next = raw(spin_next_);
       auto* T_next = heat ? raw(temperature_next_) : nullptr;
       auto* kappa_next = heat ? raw(conductivity_next_) : nullptr;
+      double* G = conductance ? raw(contacts.conductance) : nullptr;
       using Lanes = lanes_t<B, Launch>;
       parallel_for_lanes(backend, n, TMS_LAMBDA(std::size_t ii, Lanes lanes) {
         (void)T_next;  // nvcc: capture before use inside if constexpr
         (void)kappa_next;
+        (void)G;
         const int i = static_cast<int>(ii);
         const double R = p.radius[i];
         typename Physics::ParticleSums sum = Physics::start_sums(c, p, i);
@@ -106,6 +109,7 @@ struct BasicFusedSchedule {
             if (is_first) {
               st_next[k] = s;
               act_next[k] = f == Physics::live_flag ? Physics::live_flag : static_cast<unsigned char>(0);
+              if constexpr (conductance) G[k] = acts ? a.heat : 0.0;  // the sub-steps' G_ij
             }
             other = is_first ? a_j : a_i;
           }

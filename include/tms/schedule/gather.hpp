@@ -59,13 +59,14 @@ struct BasicGatherSchedule {
       unsigned char* act = raw(contacts.flag);
       PairActionExplicit* out = raw(pair_action_);
       PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
+      double* G = Physics::stores_conductance ? raw(contacts.conductance) : nullptr;
       parallel_for_staged(
           backend, pair_balance_, l.pair_count,
           TMS_LAMBDA(std::size_t k) {
             PairAction a;
             state_type s = st[k];
             const unsigned char f = Physics::evaluate_pair(c, p, l.first[k], l.second[k], Physics::is_live(act[k]), s, a);
-            store_pair(k, f, s, a, st, act, out, out_dashpot);
+            store_pair(k, f, s, a, st, act, out, out_dashpot, G);
           },
           TMS_LAMBDA(std::size_t k) -> PairOverlap {
             ContactGeometry g;
@@ -83,16 +84,19 @@ struct BasicGatherSchedule {
             state_type s = st[k];
             const unsigned char f =
                 Physics::evaluate_overlapping(c, p, l.first[k], l.second[k], Physics::is_live(act[k]), s, a, g);
-            store_pair(k, f, s, a, st, act, out, out_dashpot);
+            store_pair(k, f, s, a, st, act, out, out_dashpot, G);
           },
           Launch{});
     }
 
-    // Stores pair k's new state and action and its flag: 0 open, live, damped (or heat only).
+    // Stores pair k's new state and action and its flag: 0 open, live, damped (or heat only); and its
+    // conductance G_ij where heat is sub-stepped.
     static TMS_HD TMS_INLINE void store_pair(std::size_t k, unsigned char outcome, const state_type& s,
                                              const PairAction& a, state_type* st, unsigned char* act,
-                                             PairActionExplicit* out, PairDashpot* out_dashpot) {
+                                             PairActionExplicit* out, PairDashpot* out_dashpot, double* G) {
       (void)out_dashpot;
+      if constexpr (Physics::stores_conductance) G[k] = outcome != 0 ? a.heat : 0.0;
+      else (void)G;
       unsigned char flag = 0;
       if (outcome != 0) {
         if (outcome == Physics::live_flag) st[k] = s;
@@ -151,7 +155,7 @@ struct BasicGatherSchedule {
         p.angular_velocity[i] = nx.w;
         if constexpr (implicit) v_next[i] = nx.v;
         else p.velocity[i] = nx.v;
-        if constexpr (Physics::heat_type::enabled) {
+        if constexpr (Physics::updates_temperature_in_pass) {
           p.temperature[i] = nx.T;
           p.conductivity[i] = nx.kappa;
         }

@@ -29,6 +29,12 @@ struct Heat {
   using properties = P;
   // Properties differ by material (tms::PerMaterial): c_p and kappa take the particle's material id.
   static constexpr bool per_material = PerMaterialProperties<P>;
+  // Every pair mechanism says its conductance (heat_into_i = conductance x (T_j - T_i)): what heat on its
+  // own clock (tms::HeatSubsteps) integrates.
+  static constexpr bool pair_mechanisms_have_conductance =
+      ((!PairHeatMechanism<M> || requires(const typename M::Params& q, const ContactGeometry& g) {
+         { M::conductance(q, g) } -> std::convertible_to<double>;
+       }) && ...);
   // Some pair mechanism acts across a gap (declares interaction_range).
   static constexpr bool has_gapped_pair_mechanisms = ((PairHeatMechanism<M> && HasInteractionRange<M>) || ...);
 
@@ -178,6 +184,7 @@ struct NoHeat {
   static constexpr bool has_particle_mechanisms = false;
   static constexpr bool per_material = false;
   static constexpr bool has_gapped_pair_mechanisms = false;
+  static constexpr bool pair_mechanisms_have_conductance = true;
   struct Params {};
   static TMS_HD TMS_INLINE double heat_capacity(const Params&, double) { return 1.0; }
   static TMS_HD TMS_INLINE double conductivity(const Params&, double) { return 0.0; }
