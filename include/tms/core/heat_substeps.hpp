@@ -88,7 +88,7 @@ class HeatSubstepper {
         << "the " << Integration::max_substeps << " allowed (tms::HeatSubsteps<" << Integration::max_substeps << ">). Use a "
         << "time step below " << Integration::max_substeps * allowed << " s, or a smaller conduction scaling S_l (or "
         << "smaller surface terms, S_a, where radiation binds); a mis-set S_l makes the conductances far too large.";
-      throw InstabilityError(s.str());
+      throw HeatStepError(s.str(), step, time, dt, stable);
     }
     const std::size_t n = wanted < 1.0 ? 1 : static_cast<std::size_t>(wanted);
     const double h = dt / static_cast<double>(n);
@@ -110,6 +110,7 @@ class HeatSubstepper {
     parallel_for(backend, p.size, TMS_LAMBDA(std::size_t ii) {
       (void)G;  // nvcc: capture before use inside if constexpr
       (void)l;
+      (void)c;
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
       double q = 0.0;
