@@ -88,7 +88,7 @@ void check_read_body(const Sim& sim, const std::string& file) {
 template <class B, class Props, int Powders>
 int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
   using Heat = HeatModel<PropertiesOf<Props, Powders>>;
-  using Sim = tms::Simulation<B, Law, Heat, tms::Materials<Powders>>;
+  using Sim = tms::Simulation<B, Law, Heat, tms::Materials<Powders>, HeatIntegration>;
   std::ostream& err = *opt.err;
   const bool resuming = !opt.resume_dir.empty();
 
@@ -148,6 +148,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   cfg.mass_scale = sc.scaling.mass_scale;
   cfg.skin = sc.time.skin;
   cfg.check_heat_stability = false;  // check_heat_step: the same check, with advice in the scenario's keys
+  cfg.profile_interval = 100;        // the heat sub-steps' share of the step time, for the report
   const tms::FurnaceProgram furnace = make_furnace(sc);
   cfg.environment_temperature = furnace.temperature(resuming ? cp.time : 0.0);
   const auto law = make_laws<Powders>(sc);

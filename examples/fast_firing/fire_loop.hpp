@@ -65,6 +65,8 @@ class FiringRun {
       stopped_by = loop(first_step, wall0, w);
     } catch (const NonFiniteValue& e) {
       return stop_on_failure(e.what() + std::string(". Likely cause: ") + e.cause, true);
+    } catch (const tms::HeatStepError& e) {  // the library's numbers, the advice in the scenario's keys
+      return stop_on_failure(heat_step_message<Heat>(sim_, heat_, sc_, plan_.scaling, sim_.environment_temperature(), e.limit), false);
     } catch (const tms::InstabilityError& e) {  // names the step itself
       return stop_on_failure(e.what(), false);
     }
@@ -74,7 +76,7 @@ class FiringRun {
     w.outputs += w.wait;
     w.wall = std::chrono::duration<double>(Clock::now() - wall0).count();
     const double steps_run = static_cast<double>(sim_.step_count() - first_step);
-    const std::string timing = w.line(steps_run, static_cast<double>(sim_.size()));
+    const std::string timing = w.line(steps_run, static_cast<double>(sim_.size())) + heat_line(sim_.heat_substeps(), sim_.profile());
     if (stopped_by != 0) {
       err << timing << "tms-fire: "
           << (stopped_by < 0 ? std::string("stopped at the wall-time limit") : std::string("interrupted by ") + StopSignals::name(stopped_by))
@@ -97,12 +99,11 @@ class FiringRun {
  private:
   // The steps; returns 0 at the end, the signal's number, or -1 at the wall-time limit.
   int loop(std::size_t first_step, Clock::time_point wall0, WallTime& w) {
-    const std::size_t end = plan_.total_steps, guard = sim_.config().guard_interval;
+    const std::size_t end = plan_.total_steps;
     auto last_progress = wall0;
     while (sim_.step_count() < end) {
       sim_.step();
       const std::size_t s = sim_.step_count();
-      if (guard && s % guard == 0) check_heat_step<Heat>(sim_, heat_, sc_, plan_.scaling, sim_.environment_temperature());
       const bool at_end = s == end;
       const Outputs out{s % plan_.series_every == 0 || at_end, plan_.profile_steps.count(s) > 0,
                         (plan_.vtu_every && s % plan_.vtu_every == 0) || at_end, plan_.csv_every && (s % plan_.csv_every == 0 || at_end)};
@@ -128,7 +129,7 @@ class FiringRun {
         last_progress = now;
         const double rate = static_cast<double>(s - first_step) / std::chrono::duration<double>(now - wall0).count();
         *opt_.err << progress_line(sim_.time(), sc_.total_time(), furnace_.temperature(sim_.time()), rate,
-                                   static_cast<double>(end - s) / rate, last_)
+                                   static_cast<double>(end - s) / rate, last_, sim_.heat_substeps().last)
                   << std::flush;
       }
     }

@@ -43,6 +43,11 @@ inline tms::Scenario default_scenario() {
 
 template <class Props>
 using HeatModel = tms::Heat<Props, tms::Conduction, tms::Radiation, tms::Convection>;
+// Heat on its own clock (tms/thermal/heat_integration.hpp): as many explicit sub-steps per step as its
+// stability needs, at most 32 (a run that needs more has a mis-set S_l or S_a, or too long a step). One
+// sub-step is the explicit update bit for bit, so a step below the heat limit gives the same results as
+// the in-pass update.
+using HeatIntegration = tms::HeatSubsteps<32>;
 using Law = tms::TmsContact<>;
 using State = Law::State;
 // The thermal properties of a body of one powder (Props) or of two (Powders = 2: each its own, from

@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <numeric>
+#include <vector>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -17,6 +19,7 @@
 #include <tms/concepts.hpp>
 #include <tms/contact/timescales.hpp>
 #include <tms/core/simulation.hpp>
+#include <tms/io/particle_csv.hpp>
 #include <tms/io/scenario.hpp>
 #include <tms/sample/outer_layer.hpp>
 #include <tms/thermal/conduction.hpp>
@@ -44,6 +47,57 @@ struct Plan {
 
 // A dry run generates samples up to this many particles (seconds) and estimates larger ones.
 inline constexpr double dry_run_generate_limit = 20000;
+
+// [time] time_step = "auto": the step from the time scales of each powder (tms::time_step_bound: half the
+// elastic limit, a twentieth of the sintering time at the start, 2 K of a ramp per step; the heat
+// equation takes its own sub-steps), then the largest step below that bound on which every output time
+// falls (tms::round_time_step over their common period). Sets sc.time.time_step and returns the reason.
+inline std::string choose_time_step(tms::Scenario& sc) {
+  // the powders: [material]'s and [powder2]'s radius (the smallest particle binds), density and moduli
+  struct Powder {
+    double radius, density, youngs_modulus, poisson_ratio;
+  };
+  std::vector<Powder> powders;
+  double radius = sc.sample.particle_radius * sc.sample.radius_scale;
+  if (sc.sample.source == "file") {
+    const tms::ParticleSet p = tms::io::read_particle_csv(sc.sample.file, sc.furnace.initial_temperature);
+    if (p.size() == 0) throw tms::ScenarioError("[time] time_step = \"auto\": " + sc.sample.file + " holds no particle");
+    radius = *std::min_element(p.radius.begin(), p.radius.end());
+  }
+  powders.push_back({radius, sc.material.density, sc.material.youngs_modulus, sc.material.poisson_ratio});
+  if (sc.powder2.volume_fraction > 0)
+    powders.push_back({sc.powder2.particle_radius * sc.sample.radius_scale, sc.powder2.density, sc.powder2.youngs_modulus,
+                       sc.powder2.poisson_ratio});
+  tms::TimeStepBound bound{HUGE_VAL, ""};
+  for (const Powder& q : powders) {
+    tms::TimeScaleInput in;
+    in.radius = q.radius;
+    in.density = q.density;
+    in.mass_scale = sc.scaling.mass_scale;
+    in.time_step = 1e-9;  // a step the report accepts: the bound is what is asked for
+    in.temperature = sc.furnace.hold_temperature;
+    in.green_overlap = std::max(2.0 * q.radius * (sc.sample.radius_scale - 1.0) / sc.sample.radius_scale, 1e-3 * q.radius);
+    const auto law = make_law(sc, q.youngs_modulus, q.poisson_ratio, q.youngs_modulus, q.poisson_ratio);
+    const tms::TimeStepBound b = tms::time_step_bound(tms::time_scales(law, in), tms::TimeStepRule{}, sc.furnace.heating_rate);
+    if (b.value < bound.value) bound = b;
+  }
+  // The outputs' common period (in microseconds): every output time must be a whole number of steps.
+  const auto& o = sc.output;
+  std::vector<double> times{o.series_interval};
+  if (o.vtu_interval > 0) times.push_back(o.vtu_interval);
+  if (o.checkpoint_interval > 0) times.push_back(o.checkpoint_interval);
+  if (sc.time.end_time > 0) times.push_back(sc.time.end_time);
+  for (double t : o.profile_times) times.push_back(t);
+  long long period = 0;
+  for (double t : times) {
+    const long long us = std::llround(t * 1e6);
+    if (us > 0) period = std::gcd(period, us);
+  }
+  const double dt = tms::round_time_step(bound.value, static_cast<double>(period) * 1e-6);
+  sc.time.time_step = dt;
+  return "time step \"auto\": " + tms::detail::format_number(dt) + " s, below " + detail::g(bound.value) + " s (" + bound.binding +
+         "), on which every output falls (their period " + detail::g(static_cast<double>(period) * 1e-6) + " s)";
+}
 
 // The clock and the output schedule (the scenario's times are whole steps: validate_scenario).
 inline Plan schedule(const tms::Scenario& sc) {
@@ -113,6 +167,7 @@ inline tms::TimeScaleInput time_scale_input(const tms::Scenario& sc, const Plan&
   in.temperature = sc.furnace.hold_temperature;
   in.green_overlap = p.green_overlap;
   in.thermal_limit = std::isfinite(p.thermal_limit) ? p.thermal_limit : 0.0;
+  in.heat_substeps = HeatIntegration::max_substeps;
   return in;
 }
 
@@ -151,16 +206,16 @@ inline std::string dry_run_report(const std::string& resolved, const tms::Scenar
   return out.str();
 }
 
-// Refuses a time step at or above the heat equation's stability limit min_i C_i / sum G_i (eq. 11),
-// as tms::Simulation's own check would (tms-fire turns that one off to give this message instead),
-// and names what binds: the surface terms alone allow min_i C_i / G_surface,i; where that is within
-// a factor 2 of the limit, radiation and convection bind, else conduction through the necks.
+// Refuses a time step that needs more heat sub-steps than tms-fire takes (HeatIntegration: 32 of 0.9 of
+// the stability limit min_i C_i / sum G_i, eq. 11), as tms::Simulation's own check would (tms-fire
+// turns that one off to give this message instead), and names what binds: the surface terms alone allow
+// min_i C_i / G_surface,i; where that is within a factor 2 of the limit, radiation and convection bind,
+// else conduction through the necks.
 template <class Heat, class Sim>
-void check_heat_step(Sim& sim, const typename Heat::Params& heat, const tms::Scenario& sc, const tms::Scenario::ThermalScaling& scaling,
-                     double environment_temperature) {
+std::string heat_step_message(Sim& sim, const typename Heat::Params& heat, const tms::Scenario& sc,
+                              const tms::Scenario::ThermalScaling& scaling, double environment_temperature, double limit) {
+  constexpr double most = HeatIntegration::max_substeps * HeatIntegration::safety;  // sub-steps of 0.9 of the limit
   const double dt = sc.time.time_step;
-  const double limit = sim.max_stable_heat_step();
-  if (dt < limit) return;
   const tms::ParticleSet p = sim.particles();
   double surface = HUGE_VAL;
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -174,20 +229,28 @@ void check_heat_step(Sim& sim, const typename Heat::Params& heat, const tms::Sce
   auto num = [](double v) { return detail::fixed("%.4g", v); };
   std::string m = "time step [time] time_step = " + num(dt) + " s is too large for the heat equation at step " +
                   std::to_string(sim.step_count()) + " (t = " + num(sim.time()) +
-                  " s): the explicit temperature update (eq. 11) is stable only for dt < min_i C_i / sum_j G_ij = " + num(limit) +
-                  " s. ";
+                  " s): the explicit temperature update (eq. 11) is stable only for steps below min_i C_i / sum_j G_ij = " +
+                  num(limit) + " s, and tms-fire takes at most " + std::to_string(HeatIntegration::max_substeps) +
+                  " sub-steps of 0.9 of it per step (" + num(most * limit) + " s). ";
   const bool surface_binds = surface < 2.0 * limit;
   if (surface_binds)
     m += "What binds: radiation and convection at the surface of the outer particles (alone they allow " + num(surface) +
-         " s; both scale with S_a, radiation with T^3 too). Use a time step below " + num(0.9 * limit) +
+         " s; both scale with S_a, radiation with T^3 too). Use a time step below " + num(most * limit) +
          " s, or a smaller [scaling] area_scaling (S_a = " + num(scaling.area) + " now" +
          (sc.scaling.area_scaling > 0 ? "" : ", d_num/d_exp") + ").";
   else
     m += "What binds: conduction through the necks (the surface terms alone would allow " +
          (std::isfinite(surface) ? num(surface) + " s" : std::string("any step")) +
-         "; conduction scales with S_l). Use a time step below " + num(0.9 * limit) + " s, or a smaller [scaling] length_scaling" +
+         "; conduction scales with S_l). Use a time step below " + num(most * limit) + " s, or a smaller [scaling] length_scaling" +
          " (S_l = " + num(scaling.length) + " now" + (sc.scaling.length_scaling > 0 ? "" : ", (d_num/d_exp)^2") + ").";
-  throw tms::InstabilityError(m);
+  return m;
+}
+template <class Heat, class Sim>
+void check_heat_step(Sim& sim, const typename Heat::Params& heat, const tms::Scenario& sc, const tms::Scenario::ThermalScaling& scaling,
+                     double environment_temperature) {
+  const double limit = sim.max_stable_heat_step();
+  if (sc.time.time_step <= HeatIntegration::max_substeps * HeatIntegration::safety * limit) return;
+  throw tms::InstabilityError(heat_step_message<Heat>(sim, heat, sc, scaling, environment_temperature, limit));
 }
 
 }  // namespace fire

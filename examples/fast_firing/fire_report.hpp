@@ -67,11 +67,24 @@ std::string start_line(const B& backend, const Plan& p, double memory_bytes, std
   return s + mem;
 }
 
-inline std::string progress_line(double t, double end, double furnace, double steps_per_s, double eta_s, const Observation& last) {
+inline std::string progress_line(double t, double end, double furnace, double steps_per_s, double eta_s, const Observation& last,
+                                 std::size_t heat_substeps) {
   char line[256];
-  std::snprintf(line, sizeof line, "t = %.1f / %.1f s  furnace %.0f K  %.0f steps/s  ETA %s  mean T %.0f K  density %.4f\n", t, end,
-                furnace, steps_per_s, detail::duration_text(eta_s).c_str(), last.mean, last.density_bulk);
+  std::snprintf(line, sizeof line,
+                "t = %.1f / %.1f s  furnace %.0f K  %.0f steps/s  ETA %s  mean T %.0f K  density %.4f  heat sub-steps %zu\n", t,
+                end, furnace, steps_per_s, detail::duration_text(eta_s).c_str(), last.mean, last.density_bulk, heat_substeps);
   return line;
+}
+
+// What the heat sub-steps did (tms::HeatSubsteps): how many per step, and their share of the stepping
+// time (on the sampled steps, tms::StepProfile).
+inline std::string heat_line(const tms::HeatSubstepStats& h, const tms::StepProfile& p) {
+  char t[256];
+  std::snprintf(t, sizeof t,
+                "tms-fire: heat: %.3g explicit sub-steps per step on average (at most %zu, %zu in the last step; limit %.4g s "
+                "there), %.1f %% of the stepping time (%zu sampled steps)\n",
+                h.mean(), h.most, h.last, h.last_limit, 100.0 * p.heat_share(), p.samples);
+  return t;
 }
 
 // Where the wall time went.

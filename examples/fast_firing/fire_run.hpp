@@ -59,8 +59,14 @@ inline tms::Scenario resolve_scenario(const Options& opt) {
     const fs::path base = opt.scenario_file.empty() ? fs::current_path() : fs::absolute(opt.scenario_file).parent_path();
     s.sample.file = (base / s.sample.file).lexically_normal().string();
   }
-  tms::validate_scenario(s, opt.sets.empty() ? (opt.scenario_file.empty() ? "default scenario" : opt.scenario_file)
-                                             : "scenario with --set");
+  const std::string where = opt.sets.empty() ? (opt.scenario_file.empty() ? "default scenario" : opt.scenario_file)
+                                              : "scenario with --set";
+  tms::validate_scenario(s, where);
+  if (s.time.time_step == 0) {  // "auto": chosen now, so that scenario.resolved.toml holds the number
+    const std::string why = choose_time_step(s);
+    if (!opt.quiet) *opt.err << "tms-fire: " << why << "\n";
+    tms::validate_scenario(s, where + " (" + why + ")");
+  }
   return s;
 }
 

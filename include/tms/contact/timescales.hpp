@@ -23,6 +23,7 @@
 
 #include <cmath>
 #include <concepts>
+#include <cstddef>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -43,6 +44,8 @@ struct TimeScaleInput {
   double thermal_limit = 0;        // stable heat step min C_i / sum G_ij [s]; 0: not given
   double max_coordination = 12;    // z in the packing bounds (12: dense packing of equal spheres)
   bool implicit_viscosity = true;  // the integrator treats c_n, c_t implicitly (tms does)
+  std::size_t heat_substeps = 0;   // heat on its own clock (tms::HeatSubsteps): at most this many sub-steps per
+                                   // step of at most 0.9 of the thermal limit; 0: the explicit update (dt below it)
 };
 
 struct TimeScaleReport {
@@ -156,7 +159,11 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
                            Tmin, ratio, r.viscous_relaxation_minimum_temperature, r.explicit_viscous_limit);
   t += in.implicit_viscosity ? "  viscosity integrated implicitly: stable for any c_n\n"
                              : "  viscosity integrated explicitly: dt must stay below the explicit limit\n";
-  if (in.thermal_limit > 0)
+  if (in.thermal_limit > 0 && in.heat_substeps > 0)
+    t += detail::format_line("  thermal limit min C_i/sum G_ij     %.4g s: dt is %.3g of it: %.0f heat sub-step(s) now (at most %zu)\n",
+                             in.thermal_limit, dt / in.thermal_limit, std::fmax(1.0, std::ceil(dt / (0.9 * in.thermal_limit))),
+                             in.heat_substeps);
+  else if (in.thermal_limit > 0)
     t += detail::format_line("  thermal limit min C_i/sum G_ij     %.4g s: dt is %.3g of it\n", in.thermal_limit,
                              dt / in.thermal_limit);
   else
@@ -186,14 +193,68 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
     refuse(detail::format_line("above the elastic limit %.4g s (Hertz contact period %.4g s, tangential %.4g s); "
                                "use dt < %.4g s or a larger mass scale",
                                r.elastic_step_limit, r.contact_period, r.tangential_period, r.elastic_step_limit));
-  if (in.thermal_limit > 0 && dt >= in.thermal_limit)
+  if (in.thermal_limit > 0 && in.heat_substeps == 0 && dt >= in.thermal_limit)
     refuse(detail::format_line("not below the thermal limit %.4g s (explicit heat update, eq. 11); use dt < %.4g s",
                                in.thermal_limit, 0.9 * in.thermal_limit));
+  if (in.thermal_limit > 0 && in.heat_substeps > 0 && dt > 0.9 * in.thermal_limit * static_cast<double>(in.heat_substeps))
+    refuse(detail::format_line("it needs %.0f heat sub-steps of 0.9 of the thermal limit %.4g s, above the %zu allowed; "
+                               "use dt < %.4g s",
+                               std::ceil(dt / (0.9 * in.thermal_limit)), in.thermal_limit, in.heat_substeps,
+                               0.9 * in.thermal_limit * static_cast<double>(in.heat_substeps)));
   if (!in.implicit_viscosity && dt > r.explicit_viscous_limit)
     refuse(detail::format_line("above the explicit viscous limit %.4g s (m*/c_n = %.4g s at T_min, r_c/R = %.2f); "
                                "integrate the viscosity implicitly",
                                r.explicit_viscous_limit, r.viscous_relaxation_minimum_temperature, ratio));
   return r;
+}
+
+// ---- the step chosen from the time scales ("auto") -------------------------------------------
+// dt at most: elastic_fraction x the elastic step limit (the leapfrog's, at delta_max and z = 12: it
+// holds for the whole run); sintering_fraction x the sintering time delta/(d delta/dt) at the start and
+// the hold temperature (the fastest neck growth of the run); furnace_change / the heating rate (a ramp
+// moves the furnace at most that much per step). The heat equation is not a bound: it takes as many
+// sub-steps as its stability needs (tms::HeatSubsteps), recomputed every step. docs/VALIDATION.md has
+// the accuracy study behind the defaults.
+struct TimeStepRule {
+  double elastic_fraction = 0.5;
+  double sintering_fraction = 0.05;
+  double furnace_change = 2.0;  // [K per step]
+};
+
+struct TimeStepBound {
+  double value = 0;     // the largest step the rule allows [s]
+  std::string binding;  // which bound it is, with its numbers
+};
+
+inline TimeStepBound time_step_bound(const TimeScaleReport& r, const TimeStepRule& rule, double heating_rate = 0) {
+  TimeStepBound b{rule.elastic_fraction * r.elastic_step_limit,
+                  detail::format_line("%.3g of the elastic step limit %.4g s", rule.elastic_fraction, r.elastic_step_limit)};
+  const double sintering = rule.sintering_fraction * r.sintering_time;
+  if (sintering < b.value)
+    b = {sintering, detail::format_line("%.3g of the sintering time %.4g s at the start", rule.sintering_fraction, r.sintering_time)};
+  if (heating_rate > 0 && rule.furnace_change / heating_rate < b.value)
+    b = {rule.furnace_change / heating_rate,
+         detail::format_line("%.3g K of the furnace ramp (%.4g K/s) per step", rule.furnace_change, heating_rate)};
+  return b;
+}
+
+// The largest step <= bound that divides `period` [s] into a number of steps of the form 2^a 5^b (so
+// that every output time, a multiple of the period, falls on a whole step and dt reads as a decimal);
+// without a period (0), the bound rounded down to 1, 2 or 5 x 10^k.
+inline double round_time_step(double bound, double period = 0) {
+  if (!(bound > 0) || !std::isfinite(bound))
+    throw std::invalid_argument("tms::round_time_step: bound = " + std::to_string(bound) + " s; allowed: finite and > 0");
+  if (period > 0) {
+    double best = 0;
+    for (double two = 1; two <= 1e12; two *= 2)
+      for (double k = two; k <= 1e12; k *= 5)
+        if (period / k <= bound && (best == 0 || k < period / best)) best = period / k;
+    return best;
+  }
+  const double decade = std::pow(10.0, std::floor(std::log10(bound)));
+  for (double m : {5.0, 2.0, 1.0})
+    if (m * decade <= bound) return m * decade;
+  return decade;
 }
 
 // The same report for a Simulation running TmsContact<> (host): the smallest radius (the most
@@ -219,6 +280,7 @@ TimeScaleReport time_scales_of(Sim& sim, double temperature, double max_coordina
   in.thermal_limit = std::isfinite(heat_limit) ? heat_limit : 0.0;
   in.max_coordination = max_coordination;
   in.implicit_viscosity = Sim::implicit;
+  if constexpr (Sim::heat_substepped) in.heat_substeps = Sim::heat_integration_type::max_substeps;
   return time_scales(sim.law_params(), in);
 }
 

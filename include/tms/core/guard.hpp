@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "tms/concepts.hpp"
 #include "tms/core/particles.hpp"
@@ -17,6 +18,18 @@ namespace tms {
 // Raised when a run goes numerically unstable; the message says what happened and what to change.
 struct InstabilityError : std::runtime_error {
   using std::runtime_error::runtime_error;
+};
+
+// The heat equation's part of it: a step too long for its stability limit (the explicit update), or one
+// that needs more sub-steps than allowed (tms::HeatSubsteps). The numbers let an application word the
+// advice in its own keys.
+struct HeatStepError : InstabilityError {
+  HeatStepError(const std::string& message, std::size_t step_, double time_, double time_step_, double limit_)
+      : InstabilityError(message), step(step_), time(time_), time_step(time_step_), limit(limit_) {}
+  std::size_t step;  // the steps done before the one that failed
+  double time;       // [s]
+  double time_step;  // dt [s]
+  double limit;      // the stability limit min_i C_i / sum_j G_ij [s]
 };
 
 // The largest |v| dt / R of the particles of view p, reduced on the backend; infinite where a particle's

@@ -14,6 +14,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -41,6 +42,26 @@
 #include "tms/schedule/gather.hpp"
 
 namespace tms {
+
+namespace detail {
+// Wall time between backend fences, on sampled steps only.
+template <class B>
+struct StopWatch {
+  const B& backend;
+  bool on;
+  std::chrono::steady_clock::time_point last;
+  StopWatch(const B& b, bool sampled) : backend(b), on(sampled) {
+    if (on) fence(backend), last = std::chrono::steady_clock::now();
+  }
+  void lap(double& into) {
+    if (!on) return;
+    fence(backend);
+    const auto now = std::chrono::steady_clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  }
+};
+}  // namespace detail
 
 template <class B, class... Policies>
 class Simulation {
@@ -109,11 +130,17 @@ class Simulation {
   void step() {
     if (environment_) environment_temperature_ = environment_(time_);
     constants_.environment_temperature = environment_temperature_;
+    const bool sampled = config_.profile_interval && steps_ % config_.profile_interval == 0;
+    detail::StopWatch<B> watch(backend_, sampled);
     if constexpr (integrator_type::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
+    watch.lap(profile_.list);
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
+    watch.lap(profile_.pass);
     if constexpr (heat_substepped)
       substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
+    watch.lap(profile_.heat);
+    profile_.samples += sampled;
     time_ += config_.time_step;
     ++steps_;
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -161,6 +188,8 @@ class Simulation {
   engine_type& engine() { return engine_; }
   // Heat on its own clock: the sub-steps taken (the last step's, the most, the mean) and the last limit.
   const HeatSubstepStats& heat_substeps() const { return substepper_.stats(); }
+  // The sampled steps' parts (config.profile_interval).
+  const StepProfile& profile() const { return profile_; }
   // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
@@ -268,12 +297,12 @@ class Simulation {
     const double limit = max_stable_heat_step();
     if constexpr (heat_substepped) {
       if (limit > 0 && !(config_.time_step <= heat_integration_type::max_substeps * heat_integration_type::safety * limit))
-        throw InstabilityError("tms::Simulation: the heat equation needs " +
+        throw HeatStepError("tms::Simulation: the heat equation needs " +
                                std::to_string(config_.time_step / (heat_integration_type::safety * limit)) +
                                " sub-steps of the step dt = " + std::to_string(config_.time_step) + " s (its stability limit " +
                                "min_i C_i / sum_j G_ij is " + std::to_string(limit) + " s), more than the " +
                                std::to_string(heat_integration_type::max_substeps) + " allowed: use a smaller time step" +
-                               heat_step_advice() + ".");
+                               heat_step_advice() + ".", steps_, time_, config_.time_step, limit);
       if (limit > 0) return;
     }
     if (!(limit > 0)) {
@@ -289,7 +318,7 @@ class Simulation {
       s << "tms::Simulation: time step " << config_.time_step << " s is too large for the heat equation: the "
         << "explicit temperature update (eq. 11) is stable only for dt < min_i C_i / sum_j G_ij = " << limit
         << " s at step " << steps_ << ". Use a time step below " << 0.9 * limit << " s" << heat_step_advice() << ".";
-      throw InstabilityError(s.str());
+      throw HeatStepError(s.str(), steps_, time_, config_.time_step, limit);
     }
   }
   // What else lowers the limit: the conduction scaling where the contacts bind, the surface terms
@@ -341,6 +370,7 @@ class Simulation {
   contacts_type contacts_;
   engine_type engine_;
   HeatSubstepper<physics_type, B, storage_type> substepper_;
+  StepProfile profile_;
   vec<double> pair_conductance_;               // max_stable_heat_step's G_ij
   vec<typename law_type::Params> law_device_;  // the law table on the backend (several materials)
   double time_ = 0.0, environment_temperature_ = 298.15;

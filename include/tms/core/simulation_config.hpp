@@ -23,11 +23,21 @@ struct SimulationConfig {
   std::size_t guard_interval = 100;         // steps between stability checks (0: never)
   double max_step_displacement = 0.05;      // guard: largest |v| dt / R allowed
   bool check_heat_stability = true;         // refuse dt >= min C_i / sum_j G_ij (docs/heat.md)
+  std::size_t profile_interval = 0;         // every this many steps, time the step's parts (StepProfile; 0: never)
 
   // The density of material m [kg/m^3].
   double density_of(int m) const {
     return material_densities.empty() ? density : material_densities.at(static_cast<std::size_t>(m));
   }
+};
+
+// Where sampled steps spent their time (Simulation::profile(), every config.profile_interval steps, each
+// part timed between backend fences): the neighbour check and rebuild, the step's pass, the heat
+// sub-steps (tms::HeatSubsteps).
+struct StepProfile {
+  std::size_t samples = 0;
+  double list = 0, pass = 0, heat = 0;  // [s], summed over the samples
+  double heat_share() const { return list + pass + heat > 0 ? heat / (list + pass + heat) : 0.0; }
 };
 
 // Refuses a config with a value out of range: std::invalid_argument naming the key, the value and

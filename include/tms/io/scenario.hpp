@@ -105,7 +105,7 @@ struct Scenario {
     double hold_time = 1200.0;              // [s] after reaching T_hold
   } furnace;
   struct Time {
-    double time_step = 1e-3;                // dt [s]
+    double time_step = 1e-3;                // dt [s]; 0: "auto", chosen from the time scales (fire_plan.hpp)
     double end_time = 0.0;                  // [s]; 0: ramp + hold_time
     double skin = 0.0;                      // Verlet skin [m]; 0: automatic
   } time;
@@ -168,6 +168,7 @@ struct ScenarioField {
   bool min_open = false, max_open = false;  // exclusive bounds
   const char* choices = nullptr;           // strings: "a|b"
   const char* doc = "";
+  const char* word = nullptr;              // numbers: a word that may stand for the number, kept as 0 ("auto")
 };
 
 inline std::string format_number(double v) {
@@ -228,6 +229,7 @@ inline std::string range_text(const ScenarioField& f) {
   if (std::holds_alternative<std::vector<double>*>(f.ref)) out = "a list of numbers, each " + out;
   if (std::holds_alternative<std::int64_t*>(f.ref)) out = "an integer " + out;
   if (*f.unit) out += std::string(" ") + f.unit;
+  if (f.word) out += std::string(", or \"") + f.word + "\"";
   return out;
 }
 
@@ -309,7 +311,12 @@ void visit_fields(Scenario& s, F&& f) {
   num("furnace", "heating_rate", &u.heating_rate, "K/s", 0, 1e5, false, false, "heating rate (0: instantaneous)");
   num("furnace", "hold_time", &u.hold_time, "s", 0, 1e9, false, false, "time at T_hold");
   auto& t = s.time;
-  num("time", "time_step", &t.time_step, "s", 0, 1, true, false, "dt");
+  {
+    ScenarioField x{"time", "time_step", &t.time_step, "s", 0, 1, true, false, nullptr,
+                    "dt, or \"auto\": from the time scales (a fraction of the elastic limit, the sintering rate, the ramp; "
+                    "docs/fast_firing.md)", "auto"};
+    f(static_cast<const ScenarioField&>(x));
+  }
   num("time", "end_time", &t.end_time, "s", 0, 1e9, false, false, "simulated furnace time (0: ramp + hold_time)");
   num("time", "skin", &t.skin, "m", 0, 1e-3, false, false, "Verlet skin, below R0 (0: a quarter of the largest radius)");
   auto& o = s.output;
@@ -365,7 +372,7 @@ std::string format_value(const ScenarioField& f, Quote quote) {
   std::visit(
       [&](auto* ref) {
         using T = std::remove_pointer_t<decltype(ref)>;
-        if constexpr (std::is_same_v<T, double>) value = format_number(*ref);
+        if constexpr (std::is_same_v<T, double>) value = f.word && *ref == 0.0 ? quote(f.word) : format_number(*ref);
         else if constexpr (std::is_same_v<T, std::int64_t>) value = std::to_string(*ref);
         else if constexpr (std::is_same_v<T, bool>) value = *ref ? "true" : "false";
         else if constexpr (std::is_same_v<T, std::string>) value = quote(*ref);

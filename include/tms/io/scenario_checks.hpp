@@ -76,6 +76,9 @@ inline void validate_scenario(const Scenario& sc, const std::string& where) {
   if (f.heating_rate > 0 && f.hold_temperature <= f.initial_temperature)
     fail("[furnace] hold_temperature = " + format_number(f.hold_temperature) + " K must be above initial_temperature = " +
          format_number(f.initial_temperature) + " K for a ramp");
+  if (!(sc.total_time() > 0))
+    fail("the run is empty: [furnace] hold_time and [time] end_time are both 0; set one of them > 0 s");
+  if (sc.time.time_step == 0) return;  // "auto": the checks of the step follow once it is chosen
   const double dt = sc.time.time_step;
   if (!(sc.total_time() > 0))
     fail("the run is empty: [furnace] hold_time and [time] end_time are both 0; set one of them > 0 s");

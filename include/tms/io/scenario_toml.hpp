@@ -35,6 +35,10 @@ inline void assign_node(const std::string& where, const ScenarioField& f, const 
         using T = std::remove_pointer_t<decltype(ref)>;
         if constexpr (std::is_same_v<T, double>) {
           double v;
+          if (auto w = n.as_string(); w && f.word && w->get() == f.word) {  // the word that stands for the number
+            *ref = 0.0;
+            return;
+          }
           if (auto d = n.as_floating_point()) v = d->get();
           else if (auto i = n.as_integer()) v = static_cast<double>(i->get());
           else wrong_type("a number");

@@ -25,8 +25,8 @@ struct HeatInPairPass {
 };
 
 // SafetyPercent: each sub-step is at most this percentage of the stability limit (100 would sit on it;
-// less buys accuracy with more sub-steps: the limit keeps the update stable, not monotone, since it
-// bounds the largest rate by twice the fastest particle's).
+// less buys accuracy with more sub-steps: below the limit every new temperature lies within its own and
+// its neighbours' old ones, but two particles' difference may still change sign in one sub-step).
 template <std::size_t MaxSubsteps = 64, unsigned SafetyPercent = 90>
 struct HeatSubsteps {
   static_assert(MaxSubsteps >= 1, "tms::HeatSubsteps: at least one sub-step");
