@@ -1,6 +1,6 @@
 // tms/tms.hpp: the umbrella header: every header of the library's physics and core (the concepts, the
-// core and its step schedules, neighbour search, contact laws, heat mechanisms and properties, samples,
-// analysis), but no io (tms/io/: files; tms/io/scenario_toml.hpp needs toml++) and no backend.
+// core and its step schedules, neighbour search, contact laws, heat mechanisms and properties, walls,
+// samples, analysis), but no io (tms/io/: files; tms/io/scenario_toml.hpp needs toml++) and no backend.
 // Include a backend header too: <tms/backend/openmp.hpp> or <tms/backend/cuda.hpp>, before or after.
 #pragma once
 
@@ -45,6 +45,17 @@
 #include "tms/thermal/properties.hpp"
 #include "tms/thermal/radiation.hpp"
 #include "tms/thermal/similarity.hpp"
+#include "tms/walls/cylinder.hpp"
+#include "tms/walls/disc.hpp"
+#include "tms/walls/motion.hpp"
+#include "tms/walls/plane.hpp"
+#include "tms/walls/rectangle.hpp"
+#include "tms/walls/thermal.hpp"
+#include "tms/walls/wall_action.hpp"
+#include "tms/walls/wall_contact.hpp"
+#include "tms/walls/wall_geometry.hpp"
+#include "tms/walls/wall_system.hpp"
+#include "tms/walls/walls.hpp"
 #include "tms/sample/defects.hpp"
 #include "tms/sample/outer_layer.hpp"
 #include "tms/sample/packing.hpp"

@@ -42,15 +42,17 @@ struct HertzMindlin {
     return -l / std::sqrt(std::numbers::pi * std::numbers::pi + l * l);
   }
 
-  // Params for two materials (E [Pa], nu, restitution e, friction mu; mu < 0: no Coulomb limit).
+  // Params for two materials (E [Pa], nu, restitution e, friction mu; mu < 0: no Coulomb limit). An
+  // infinite E is a rigid body (a rigid wall: E* = E_i / (1 - nu_i^2), 1/G* = (2 - nu_i) / G_i); not both.
   static Params make(double E_i, double nu_i, double E_j, double nu_j, double restitution, double friction = 0.5) {
     auto check = [](bool ok, const char* name, double v, const char* range) {
       if (!ok)
         throw std::invalid_argument(std::string("tms::HertzMindlin: ") + name + " = " + std::to_string(v) +
                                     " is out of range; allowed: " + range);
     };
-    check(E_i > 0 && std::isfinite(E_i), "youngs_modulus", E_i, "> 0 Pa");
-    check(E_j > 0 && std::isfinite(E_j), "youngs_modulus", E_j, "> 0 Pa");
+    check(E_i > 0, "youngs_modulus", E_i, "> 0 Pa (infinity: a rigid body)");
+    check(E_j > 0, "youngs_modulus", E_j, "> 0 Pa (infinity: a rigid body)");
+    check(std::isfinite(E_i) || std::isfinite(E_j), "youngs_modulus", E_i, "finite for one of the two bodies");
     check(nu_i > -1 && nu_i < 0.5, "poisson_ratio", nu_i, "(-1, 0.5)");
     check(nu_j > -1 && nu_j < 0.5, "poisson_ratio", nu_j, "(-1, 0.5)");
     check(restitution > 0 && restitution <= 1, "restitution", restitution, "(0, 1]");

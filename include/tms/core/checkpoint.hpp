@@ -6,6 +6,8 @@
 #include <vector>
 
 #include "tms/core/particles.hpp"
+#include "tms/walls/motion.hpp"
+#include "tms/walls/wall_action.hpp"
 
 namespace tms {
 
@@ -19,14 +21,17 @@ struct ContactRecord {
 };
 
 // Everything a run needs to continue bit-identically: the particles (every state field, the user
-// fields too), the clock and every contact's state. The neighbour list is rebuilt on resume; results
-// do not depend on when it was built (each pair's state is keyed by the pair).
+// fields too), the clock, every contact's state and, with walls, every particle-wall contact's and
+// each wall's motion. The neighbour list is rebuilt on resume; results do not depend on when it was
+// built (each pair's state is keyed by the pair).
 template <class State>
 struct Checkpoint {
   ParticleSet particles;
   double time = 0;
   std::size_t steps = 0;
   std::vector<ContactRecord<State>> contacts;  // active contacts only are needed
+  std::vector<WallContactRecord<State>> wall_contacts;  // every (particle, wall) slot that holds something
+  std::vector<WallMotionState> walls;                   // each wall's motion, in the WallSet's order
 };
 
 }  // namespace tms

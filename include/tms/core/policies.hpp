@@ -8,6 +8,7 @@
 //   step schedule      tms::StepSchedule         default the backend's (tms::default_schedule_t)
 //   particle storage   tms::ParticleStorage      default tms::SoA<>
 //   materials          tms::MaterialsPolicy      default tms::SingleMaterial
+//   walls              tms::WallsPolicy          default tms::NoWalls (tms/walls/walls.hpp)
 //
 // so tms::Simulation<tms::OpenMP, tms::TmsContact<>, Heat, tms::FusedSchedule> names the law, the heat
 // model and the schedule and takes the rest. A type that is none of these, or two of one kind, is
@@ -25,12 +26,13 @@
 #include "tms/neighbor/search.hpp"
 #include "tms/schedule/schedule.hpp"
 #include "tms/thermal/heat_model.hpp"
+#include "tms/walls/walls.hpp"
 
 namespace tms {
 
 namespace detail {
 
-enum class PolicyKind { law, heat, integrator, search, schedule, storage, materials };
+enum class PolicyKind { law, heat, integrator, search, schedule, storage, materials, walls };
 
 template <class B, class P, PolicyKind K>
 constexpr bool is_kind() {
@@ -40,7 +42,8 @@ constexpr bool is_kind() {
   else if constexpr (K == PolicyKind::search) return NeighborSearch<P, B>;
   else if constexpr (K == PolicyKind::schedule) return StepSchedule<P>;
   else if constexpr (K == PolicyKind::storage) return ParticleStorage<P>;
-  else return MaterialsPolicy<P>;
+  else if constexpr (K == PolicyKind::materials) return MaterialsPolicy<P>;
+  else return WallsPolicy<P>;
 }
 
 template <class B, class P>
@@ -48,7 +51,7 @@ constexpr int kinds_of() {
   return int(is_kind<B, P, PolicyKind::law>()) + int(is_kind<B, P, PolicyKind::heat>()) +
          int(is_kind<B, P, PolicyKind::integrator>()) + int(is_kind<B, P, PolicyKind::search>()) +
          int(is_kind<B, P, PolicyKind::schedule>()) + int(is_kind<B, P, PolicyKind::storage>()) +
-         int(is_kind<B, P, PolicyKind::materials>());
+         int(is_kind<B, P, PolicyKind::materials>()) + int(is_kind<B, P, PolicyKind::walls>());
 }
 
 // The first of Ps of kind K, or Default.
@@ -73,8 +76,8 @@ template <class B, class... Ps>
 struct SimulationPolicies {
   static_assert(((detail::kinds_of<B, Ps>() >= 1) && ...),
                 "tms::Simulation: a policy is none of a contact law, a heat model, an integrator, a neighbour "
-                "search, a step schedule, a particle storage or a materials policy (check its members against the "
-                "concepts of tms/concepts.hpp and beside each policy)");
+                "search, a step schedule, a particle storage, a materials policy or a walls policy (check its "
+                "members against the concepts of tms/concepts.hpp and beside each policy)");
   static_assert(((detail::kinds_of<B, Ps>() <= 1) && ...),
                 "tms::Simulation: a policy satisfies the concepts of two kinds of policy, so its role is ambiguous");
   static_assert(detail::count_kind<B, detail::PolicyKind::law, Ps...>() <= 1 &&
@@ -83,9 +86,10 @@ struct SimulationPolicies {
                     detail::count_kind<B, detail::PolicyKind::search, Ps...>() <= 1 &&
                     detail::count_kind<B, detail::PolicyKind::schedule, Ps...>() <= 1 &&
                     detail::count_kind<B, detail::PolicyKind::storage, Ps...>() <= 1 &&
-                    detail::count_kind<B, detail::PolicyKind::materials, Ps...>() <= 1,
+                    detail::count_kind<B, detail::PolicyKind::materials, Ps...>() <= 1 &&
+                    detail::count_kind<B, detail::PolicyKind::walls, Ps...>() <= 1,
                 "tms::Simulation: two policies of the same kind (two contact laws, two heat models, ...); compose "
-                "them into one (tms::TmsContact<...>, tms::Heat<...>)");
+                "them into one (tms::TmsContact<...>, tms::Heat<...>, tms::Walls<...>)");
 
   using law = typename detail::pick<B, detail::PolicyKind::law, NoForce, Ps...>::type;
   using heat = typename detail::pick<B, detail::PolicyKind::heat, NoHeat, Ps...>::type;
@@ -94,6 +98,7 @@ struct SimulationPolicies {
   using schedule = typename detail::pick<B, detail::PolicyKind::schedule, default_schedule_t<B>, Ps...>::type;
   using storage = typename detail::pick<B, detail::PolicyKind::storage, SoA<>, Ps...>::type;
   using materials = typename detail::pick<B, detail::PolicyKind::materials, SingleMaterial, Ps...>::type;
+  using walls = typename detail::pick<B, detail::PolicyKind::walls, NoWalls, Ps...>::type;
 };
 
 }  // namespace tms

@@ -1,6 +1,6 @@
 // tms/core/simulation.hpp: Simulation<Backend, Policies...>, which keeps a run's state and runs its
 // steps: any composition of a contact law, a heat model, an integrator, a neighbour search, a step
-// schedule, a particle storage and a materials policy, named in any order (tms/core/policies.hpp).
+// schedule, a particle storage, a materials policy and walls, named in any order (tms/core/policies.hpp).
 // HOOMD-blue's PotentialPair<Evaluator> is the model.
 //
 // One step, all on the backend:
@@ -9,7 +9,8 @@
 //   2. the schedule (tms/schedule/) runs the pairs' and the particles' physics (tms/core/step_physics.hpp):
 //      geometry, contact law and pair heat per pair; sums in a fixed order (no atomics: bit-identical
 //      runs), surface heat and integration per particle;
-//   3. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
+//   3. with walls (tms/walls/), the moving walls advance (tms/walls/wall_system.hpp);
+//   4. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
 //      (tms/core/heat_stability.hpp).
 #pragma once
 
@@ -38,6 +39,7 @@
 #include "tms/core/step_physics.hpp"
 #include "tms/schedule/fused.hpp"
 #include "tms/schedule/gather.hpp"
+#include "tms/walls/wall_system.hpp"
 
 namespace tms {
 
@@ -56,7 +58,8 @@ class Simulation {
   using schedule_type = typename policies::schedule;
   using storage_type = typename policies::storage;
   using materials_type = typename policies::materials;
-  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type>;
+  using walls_type = typename policies::walls;
+  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type, walls_type>;
   using state_type = typename law_type::State;
   using list_type = typename search_type::template list<B>;
   using arrays_type = ParticleArrays<B, storage_type>;
@@ -65,23 +68,29 @@ class Simulation {
   using constants_type = typename physics_type::Constants;
   static constexpr int materials = materials_type::count;
   using law_table_type = PairTable<typename law_type::Params, materials>;
+  using wall_system_type = WallSystem<B, physics_type, storage_type>;
+  using wall_set_type = typename walls_type::set_type;  // tms::WallSet<...>: the walls a run starts with
+  static constexpr bool has_walls = walls_type::enabled;
   template <class T>
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = physics_type::implicit;
   static constexpr bool heat_checked = physics_type::heat_checked;
 
   // law: the law's parameters, one for every pair of materials or a table of them (tms/core/materials.hpp).
+  // walls: with a Walls policy, the walls at the start (tms/walls/walls.hpp).
   Simulation(B backend, const ParticleSet& particles, law_table_type law, typename heat_type::Params heat = {},
-             SimulationConfig config = {})
-      : Simulation(backend, particles, std::move(law), heat, std::move(config), false) {}
+             SimulationConfig config = {}, const wall_set_type& walls = {})
+      : Simulation(backend, particles, std::move(law), heat, std::move(config), walls, false) {}
 
-  // Resumes from a checkpoint taken with checkpoint() (same policies and parameters).
+  // Resumes from a checkpoint taken with checkpoint() (same policies and parameters, the same walls
+  // as the run started with).
   Simulation(B backend, const Checkpoint<state_type>& cp, law_table_type law, typename heat_type::Params heat = {},
-             SimulationConfig config = {})
-      : Simulation(backend, cp.particles, std::move(law), heat, std::move(config), /*restoring=*/true) {
+             SimulationConfig config = {}, const wall_set_type& walls = {})
+      : Simulation(backend, cp.particles, std::move(law), heat, std::move(config), walls, /*restoring=*/true) {
     time_ = cp.time;
     steps_ = cp.steps;
     restore_contacts(cp.contacts);
+    if constexpr (has_walls) walls_.restore(cp.wall_contacts, cp.walls, constants_);
   }
 
   Checkpoint<state_type> checkpoint() const {
@@ -91,6 +100,10 @@ class Simulation {
     cp.steps = steps_;
     for (const auto& c : contacts())
       if (c.active) cp.contacts.push_back(c);
+    if constexpr (has_walls) {
+      cp.wall_contacts = walls_.contact_records();
+      cp.walls = walls_.motion_records();
+    }
     return cp;
   }
 
@@ -104,7 +117,9 @@ class Simulation {
     constants_.environment_temperature = environment_temperature_;
     if constexpr (integrator_type::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
+    if constexpr (has_walls) walls_.before_step(constants_);
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
+    if constexpr (has_walls) walls_.after_step(particles_.view(), constants_, config_.time_step);
     time_ += config_.time_step;
     ++steps_;
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -150,11 +165,14 @@ class Simulation {
   static TMS_HD TMS_INLINE bool contact_live(unsigned char flag) { return physics_type::is_live(flag); }
   std::size_t neighbor_builds() const { return list_.build_count(); }
   engine_type& engine() { return engine_; }
+  // The walls (tms/walls/wall_system.hpp): their reports, where they are, their velocity or pressure.
+  wall_system_type& walls() { return walls_; }
+  const wall_system_type& walls() const { return walls_; }
   // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
     return particles_.memory_bytes() + list_.memory_bytes() + contacts_.memory_bytes() + engine_.memory_bytes() +
-           allocated_bytes(pair_conductance_, law_device_);
+           walls_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
   }
 
   std::vector<ContactRecord<state_type>> contacts() const {
@@ -188,7 +206,7 @@ class Simulation {
 
  private:
   Simulation(B backend, const ParticleSet& particles, law_table_type law, typename heat_type::Params heat,
-             SimulationConfig config, bool restoring)
+             SimulationConfig config, const wall_set_type& walls, bool restoring)
       : backend_(backend), law_(std::move(law)), config_(std::move(config)) {
     double rmax = 0;
     for (double r : particles.radius) rmax = r > rmax ? r : rmax;
@@ -199,6 +217,12 @@ class Simulation {
     if (config_.skin <= 0.0) config_.skin = 0.25 * rmax;
     set_constants(heat);
     refresh_properties();
+    if constexpr (has_walls) {
+      walls_.assign(backend_, walls, particles_.size(), materials);
+      walls_.start(particles_.view(), constants_, !restoring);
+    } else {
+      (void)walls;
+    }
     rebuild(!restoring);
     if constexpr (heat_checked)
       if (config_.check_heat_stability) check_heat_step();
@@ -315,6 +339,7 @@ class Simulation {
   list_type list_;
   contacts_type contacts_;
   engine_type engine_;
+  wall_system_type walls_;
   vec<double> pair_conductance_;               // max_stable_heat_step's G_ij
   vec<typename law_type::Params> law_device_;  // the law table on the backend (several materials)
   double time_ = 0.0, environment_temperature_ = 298.15;

@@ -22,6 +22,7 @@
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
 #include "tms/thermal/heat_model.hpp"
+#include "tms/walls/wall_contact.hpp"
 
 namespace tms {
 
@@ -41,12 +42,13 @@ struct PairActionCommon<true> : PairActionCommon<false> {
 };
 }  // namespace detail
 
-template <class Law, class Heat, class Integ = Leapfrog, class Materials = SingleMaterial>
+template <class Law, class Heat, class Integ = Leapfrog, class Materials = SingleMaterial, class Walls = NoWalls>
 struct StepPhysics {
   using law_type = Law;
   using heat_type = Heat;
   using integrator_type = Integ;
   using materials_type = Materials;
+  using walls_type = Walls;  // tms/walls/: NoWalls compiles none of it
   using state_type = typename Law::State;
   using law_params = typename Law::Params;
   using force_type = contact_force_t<Law>;
@@ -61,10 +63,12 @@ struct StepPhysics {
   static constexpr bool reads_material = materials > 1 || Heat::per_material;
   // The explicit heat update has a stability limit wherever some mechanism exchanges heat.
   static constexpr bool heat_checked = Heat::enabled && (Heat::has_pair_mechanisms || Heat::has_particle_mechanisms);
+  static constexpr bool has_walls = Walls::enabled;
   using pair_parameters = PairParameters<law_params, materials>;
 
-  // What every kernel of one step reads besides the particles, the list and the contact states.
-  struct Constants {
+  // What every kernel of one step reads besides the particles, the list and the contact states (and,
+  // with walls, the walls and their contacts' slots: the base's member `walls`, tms/walls/wall_contact.hpp).
+  struct Constants : WallConstantsBase<Walls, state_type, implicit> {
     pair_parameters law;                 // the law's parameters (per pair of materials)
     typename Heat::Params heat;
     double dt = 0;                       // [s]
@@ -299,6 +303,14 @@ struct StepPhysics {
   }
 
   // ---- per particle ---------------------------------------------------------------------------
+  // The particle's contacts with the walls (tms/walls/wall_contact.hpp), added to its sums: every
+  // schedule calls this between the pair sums and finish_particle. Nothing without walls.
+  template <class View>
+  static TMS_HD TMS_INLINE void add_walls(const Constants& c, const View& p, int i, ParticleSums& sum) {
+    if constexpr (has_walls) WallContacts<StepPhysics>::add(c, p, i, sum);
+    else (void)c, (void)p, (void)i, (void)sum;
+  }
+
   // Surface heat, eq. 11, and the integrator for particle i: writes force, torque and heat flow in
   // place and returns the new position, velocity, spin, temperature and conductivity.
   template <class View>
@@ -344,7 +356,9 @@ struct StepPhysics {
   }
   template <class View>
   static TMS_HD TMS_INLINE double surface_conductance(const Constants& c, const View& p, int i) {
-    return Heat::particle_conductance(c.heat, SurfaceContext{p.radius[i], p.temperature[i], c.environment_temperature, p.flags[i]});
+    const double g = Heat::particle_conductance(c.heat, SurfaceContext{p.radius[i], p.temperature[i], c.environment_temperature, p.flags[i]});
+    if constexpr (has_walls) return g + WallContacts<StepPhysics>::conductance(c, p, i);  // to isothermal walls
+    else return g;
   }
   template <class View>
   static TMS_HD TMS_INLINE double heat_capacity(const Constants& c, const View& p, int i) {

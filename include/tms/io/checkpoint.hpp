@@ -2,14 +2,17 @@
 // states) and an optional caller blob (an application's own counters), so that a run resumes
 // bit-identically: every double is stored as its bytes. Host only; written atomically.
 //
-// Layout of version 2 (little-endian host assumed, checked by a marker):
+// Layout of version 3 (little-endian host assumed, checked by a marker):
 //   "TMSCKPT\0"  u32 version  u32 0x01020304  u64 sizeof(ContactRecord<State>)  u64 n_particles
 //   u64 n_contacts  u64 steps  f64 time  u64 signature length  u64 blob length
 //   signature bytes, the particle fields' arrays (the core state fields of tms/core/fields.hpp in the
 //   order of CoreStateFields: position, radius, velocity, angular velocity, temperature, flags,
 //   material), u64 user field count and per user field (u64 name length, name, u32 components,
-//   n x components doubles), contact records, blob, u64 FNV-1a hash of everything before it.
-// Version 1 files (no user fields; material before flags) are read too.
+//   n x components doubles), contact records, the walls' part (u64 sizeof(WallContactRecord<State>),
+//   u64 count, the particle-wall contact records, u64 sizeof(WallMotionState), u64 count, each wall's
+//   motion), blob, u64 FNV-1a hash of everything before it.
+// Version 2 files (no walls' part) and version 1 files (no user fields; material before flags) are
+// read too.
 // The signature is a caller string (e.g. the law's name and the scenario) that read_checkpoint checks.
 #pragma once
 
@@ -28,7 +31,7 @@
 
 namespace tms {
 
-inline constexpr std::uint32_t checkpoint_version = 2;
+inline constexpr std::uint32_t checkpoint_version = 3;
 
 namespace detail {
 inline std::uint64_t fnv1a(const char* data, std::size_t n) {
@@ -114,6 +117,12 @@ std::string checkpoint_bytes(const Checkpoint<State>& cp, const std::string& sig
     detail::put_vector(out, f.values);
   }
   detail::put_vector(out, cp.contacts);
+  detail::put(out, std::uint64_t{sizeof(WallContactRecord<State>)});
+  detail::put(out, std::uint64_t{cp.wall_contacts.size()});
+  detail::put_vector(out, cp.wall_contacts);
+  detail::put(out, std::uint64_t{sizeof(WallMotionState)});
+  detail::put(out, std::uint64_t{cp.walls.size()});
+  detail::put_vector(out, cp.walls);
   out += blob;
   detail::put(out, detail::fnv1a(out.data(), out.size()));
   return out;
@@ -141,7 +150,7 @@ Checkpoint<State> read_checkpoint(const std::filesystem::path& path, const std::
   std::memcpy(&stored, data.data() + data.size() - 8, 8);
   detail::CheckpointReader r{data, 8, file};
   const auto version = r.get<std::uint32_t>();
-  if (version != checkpoint_version && version != 1)
+  if (version < 1 || version > checkpoint_version)
     throw std::runtime_error(file + ": checkpoint version " + std::to_string(version) + ", this program reads versions 1 to " +
                              std::to_string(checkpoint_version));
   if (r.get<std::uint32_t>() != 0x01020304u) throw std::runtime_error(file + ": checkpoint from a machine of other byte order");
@@ -190,6 +199,19 @@ Checkpoint<State> read_checkpoint(const std::filesystem::path& path, const std::
     }
   }
   r.get_vector(cp.contacts, nc);
+  if (version >= 3) {
+    const auto wall_record = r.get<std::uint64_t>();
+    if (wall_record != sizeof(WallContactRecord<State>))
+      throw std::runtime_error(file + ": checkpoint holds wall contact records of " + std::to_string(wall_record) +
+                               " bytes, this program's contact law uses " + std::to_string(sizeof(WallContactRecord<State>)) +
+                               " (written with another contact law or build)");
+    r.get_vector(cp.wall_contacts, r.get<std::uint64_t>());
+    const auto motion_record = r.get<std::uint64_t>();
+    if (motion_record != sizeof(WallMotionState))
+      throw std::runtime_error(file + ": checkpoint holds wall motions of " + std::to_string(motion_record) +
+                               " bytes, this program's are " + std::to_string(sizeof(WallMotionState)) + " (another build)");
+    r.get_vector(cp.walls, r.get<std::uint64_t>());
+  }
   r.need(blob_len);
   if (blob) *blob = data.substr(r.pos, blob_len);
   r.pos += blob_len;

@@ -119,6 +119,7 @@ struct BasicFusedSchedule {
           }
         }
         if (lanes.rank() != 0) return;
+        Physics::add_walls(c, p, i, sum);
         const typename Physics::ParticleNext nx = Physics::finish_particle(c, p, i, sum);
         x_next[i] = nx.x;
         v_next[i] = nx.v;

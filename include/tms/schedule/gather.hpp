@@ -146,6 +146,7 @@ struct BasicGatherSchedule {
           const int k = l.reverse_pairs[r];
           if (touching[k]) Physics::add_pair(sum, false, R, load_action(stored, stored_dashpot, touching, k), p.velocity, l.first[k]);
         }
+        Physics::add_walls(c, p, i, sum);
         const typename Physics::ParticleNext nx = Physics::finish_particle(c, p, i, sum);
         p.position[i] = nx.x;
         p.angular_velocity[i] = nx.w;

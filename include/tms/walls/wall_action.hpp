@@ -1,0 +1,40 @@
+// tms/walls/wall_action.hpp: what one particle-wall contact leaves for the walls' outputs (its
+// action on the wall) and the flag of its slot; also what a checkpoint keeps of such a contact.
+#pragma once
+
+#include "tms/core/vec3.hpp"
+
+namespace tms {
+
+// What one (particle, wall) contact did to the wall in the last step: the law's force on it, its
+// torque about the wall's reference point and the heat flow into it. With an implicit law (sintering)
+// also the dashpot c_n, c_t along n and the contact point's arm from the reference point, so that the
+// dashpot's force C (v_i - v_w) with the particle's new velocity is added when the walls' forces are
+// reduced.
+template <bool Implicit>
+struct WallAction {
+  Vec3 force;       // [N]
+  Vec3 torque;      // [N m]
+  double heat = 0;  // [W]
+};
+template <>
+struct WallAction<true> : WallAction<false> {
+  Vec3 normal;  // n, from the particle to the wall
+  Vec3 arm;     // contact point - reference point [m]
+  double normal_damping = 0, tangential_damping = 0;  // c_n, c_t [kg/s]
+};
+
+// A slot's flag: the law's state is live (the law acts), or only a heat mechanism acts.
+inline constexpr unsigned char wall_live_flag = 1, wall_heat_only_flag = 2;
+
+// A particle-wall contact as the host sees it (Simulation::checkpoint): the wall (its number in the
+// WallSet), the particle, the slot's flag, the law's state and the last step's action.
+template <class State>
+struct WallContactRecord {
+  int wall = 0, particle = 0;
+  unsigned char flag = 0;
+  State state{};
+  WallAction<true> action{};
+};
+
+}  // namespace tms
