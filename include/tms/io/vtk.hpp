@@ -130,10 +130,13 @@ inline void write_vtu(const std::filesystem::path& path, const ParticleSet& p, c
   write_file_atomic(path, vtu_text(p, f));
 }
 
-// A .pvd collection: (time, file name relative to the .pvd) per snapshot.
+// A .pvd collection: (time, file name relative to the .pvd, part) per snapshot. Files of one time with
+// different parts are shown together (the particles' .vtu as part 0, the walls' .vtp as part 1:
+// tms/io/wall_vtk.hpp).
 struct PvdEntry {
   double time;
   std::string file;
+  int part = 0;
 };
 
 inline std::string pvd_text(const std::vector<PvdEntry>& entries) {
@@ -141,7 +144,8 @@ inline std::string pvd_text(const std::vector<PvdEntry>& entries) {
   char buf[64];
   for (const auto& e : entries) {
     std::snprintf(buf, sizeof buf, "%.9g", e.time);
-    out += "    <DataSet timestep=\"" + std::string(buf) + "\" group=\"\" part=\"0\" file=\"" + e.file + "\"/>\n";
+    out += "    <DataSet timestep=\"" + std::string(buf) + "\" group=\"\" part=\"" + std::to_string(e.part) + "\" file=\"" +
+           e.file + "\"/>\n";
   }
   out += "  </Collection>\n</VTKFile>\n";
   return out;
