@@ -147,13 +147,15 @@ namespace tms_test_walls {
 template <class B, class Schedule = tms::default_schedule_t<B>>
 using DieSim = tms::Simulation<B, tms::HertzMindlin, tms::Materials<2>, AllShapes, Schedule>;
 
-// Its walls: 0 the floor, 1 the die, 2 the punch, 3 the moving plate.
-inline tms::WallSet<tms::Plane, tms::Disc, tms::Rectangle, tms::CylinderWall> die_walls(double R) {
+// Its walls: 0 the floor, 1 the die, 2 the punch (on the highest sphere), 3 the moving plate.
+inline tms::WallSet<tms::Plane, tms::Disc, tms::Rectangle, tms::CylinderWall> die_walls(const tms::ParticleSet& ps, double R) {
+  double top = 0;
+  for (std::size_t i = 0; i < ps.size(); ++i) top = std::max(top, ps.position[i].z + ps.radius[i]);
   tms::WallSet<tms::Plane, tms::Disc, tms::Rectangle, tms::CylinderWall> walls;
   const tms::Vec3 axis_point{7.5 * R, 7.5 * R, -1.5 * R};
   walls.add(tms::Plane{axis_point, {0, 0, 1}}, {}, 1);
   walls.add(tms::CylinderWall{axis_point, {0, 0, 1}, 11 * R}, {}, 1);
-  walls.add(tms::Disc{axis_point + tms::Vec3{0, 0, 19 * R}, {0, 0, -1}, 11 * R},
+  walls.add(tms::Disc{{7.5 * R, 7.5 * R, top - 0.1 * R}, {0, 0, -1}, 11 * R},
             tms::WallMotion::pressure_controlled({.pressure = 2e4, .approach_speed = 0.5}), 1);
   walls.add(tms::Rectangle{{7.5 * R, -1.5 * R, 8 * R}, {0, 1, 0}, {1, 0, 0}, 8 * R, 8 * R},
             tms::WallMotion::moving({0, 0.3, 0}), 1);
@@ -168,7 +170,7 @@ DieSim<B, Schedule> die_run(const B& backend, const tms::ParticleSet& ps, double
   cfg.material_densities = {2500, 7800};
   cfg.time_step = 2e-7;
   cfg.gravity = {0, 0, -2e3};
-  return DieSim<B, Schedule>(backend, ps, laws, {}, cfg, die_walls(R));
+  return DieSim<B, Schedule>(backend, ps, laws, {}, cfg, die_walls(ps, R));
 }
 
 }  // namespace tms_test_walls
@@ -180,10 +182,15 @@ TEST_CASE_TEMPLATE("Walls: runs are bit-identical across schedules, thread count
   const auto ps = tms_test::lattice_cloud(216, R, 5);
   auto gather = die_run<B, tms::GatherSchedule>(B{}, ps, R);
   auto fused = die_run<B, tms::FusedSchedule>(B{}, ps, R);
-  gather.run(600);
+  std::size_t punch_contacts = 0, die_contacts = 0;
+  for (int k = 0; k < 12; ++k) {
+    gather.run(50);
+    punch_contacts = std::max(punch_contacts, gather.walls().report(2).contacts);
+    die_contacts = std::max(die_contacts, gather.walls().report(1).contacts);
+  }
   fused.run(600);
-  CHECK(gather.walls().report(2).contacts > 0);  // the punch and the die are reached
-  CHECK(gather.walls().report(1).contacts > 0);
+  CHECK(punch_contacts > 0);  // the punch and the die are reached
+  CHECK(die_contacts > 0);
   CHECK(tms_test::bitwise_equal(gather.particles().position, fused.particles().position));
   CHECK(gather.walls().motion(2).travel == fused.walls().motion(2).travel);
   if constexpr (requires(B b) { b.threads; }) {
@@ -202,8 +209,9 @@ TEST_CASE_TEMPLATE("Walls: runs are bit-identical across schedules, thread count
   std::filesystem::remove(path);
   CHECK(from_file.wall_contacts.size() == cp.wall_contacts.size());
   const auto laws = gather.law_table();
-  decltype(gather) resumed(B{}, cp, laws, {}, gather.config(), die_walls(R));
-  decltype(gather) reread(B{}, from_file, laws, {}, gather.config(), die_walls(R));
+  decltype(gather) resumed(B{}, cp, laws, {}, gather.config(), die_walls(ps, R));
+  decltype(gather) reread(B{}, from_file, laws, {}, gather.config(), die_walls(ps, R));
+  for (int w : {2, 3}) CHECK(resumed.walls().report(w).position == gather.walls().report(w).position);  // the walls moved on
   gather.run(300);
   resumed.run(300);
   reread.run(300);
