@@ -320,19 +320,17 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     return a.torque;
   }
   // The particles' force on wall w along the unit vector e [N], and the torque's component along e [N m].
-  double force_along(int w, const Vec3& e) const {
+  double force_along(int w, const Vec3& e) const { return reaction_along(w, e, false); }
+  double torque_along(int w, const Vec3& e) const { return reaction_along(w, e, true); }
+  double reaction_along(int w, const Vec3& e, bool torque) const {
     const action_type* a = raw(action_);
     const std::size_t base = row_base(w);
     const view_type p = view_;
     const Vec3 vw = motion_[static_cast<std::size_t>(w)].velocity;
-    return reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return dot(reaction(a[base + i], p, i, vw), e); });
-  }
-  double torque_along(int w, const Vec3& e) const {
-    const action_type* a = raw(action_);
-    const std::size_t base = row_base(w);
-    const view_type p = view_;
-    const Vec3 vw = motion_[static_cast<std::size_t>(w)].velocity;
-    return reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return dot(reaction_torque(a[base + i], p, i, vw), e); });
+    return reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) {
+      const action_type& s = a[base + i];
+      return dot(torque ? reaction_torque(s, p, i, vw) : reaction(s, p, i, vw), e);
+    });
   }
   double heat_flow(int w) const {
     const action_type* a = raw(action_);
