@@ -1,7 +1,7 @@
 // What walls cost (tms/walls/): one step of the 100k packed bed (a cylinder, height = diameter) without
 // walls and in a closed cylinder container of its own size (tms::CylinderWall round it, tms::Plane
-// floor and lid: three walls, every particle tested against each every step, the touching ones at
-// the start stress-free), with the host's default schedule:
+// floor and lid: three walls, every particle tested against each every step, the outer layer touching
+// them, stress-free at the start), with the backend's default schedule:
 //   BM_WallsStep_HertzMindlin_NoWalls/N/threads, BM_WallsStep_HertzMindlin_Container/N/threads:
 //     the Hertz-Mindlin step of BM_MechanicsStep_HertzMindlin (S_m = 1.8e19, dt = 1e-3 s);
 //   BM_WallsStep_TmsContact_NoWalls/N/threads, BM_WallsStep_TmsContact_Container/N/threads:
@@ -37,6 +37,10 @@ void walls_step(benchmark::State& state) {
     radius = std::max(radius, std::sqrt(x.x * x.x + x.y * x.y) + bed.radius[i]);
     z_lo = std::min(z_lo, x.z - bed.radius[i]), z_hi = std::max(z_hi, x.z + bed.radius[i]);
   }
+  // The walls 0.5 % of a radius inside the outermost spheres: the bed's outer layer touches them (about
+  // 6,400 spheres the cylinder, 1,500 each plane; stress-free at the start).
+  const double inset = 0.005 * bed.radius[0];
+  radius -= inset, z_lo += inset, z_hi -= inset;
   constexpr bool sinters = std::is_same_v<Law, TmsLaw>;
   using Heat = std::conditional_t<sinters, TmsHeat, tms::NoHeat>;
   typename Heat::Params heat;
