@@ -6,7 +6,9 @@
 //     the Hertz-Mindlin step of BM_MechanicsStep_HertzMindlin (S_m = 1.8e19, dt = 1e-3 s);
 //   BM_WallsStep_TmsContact_NoWalls/N/threads, BM_WallsStep_TmsContact_Container/N/threads:
 //     the TMS step of BM_TmsStep_TmsContactGather (the TMS law, conduction with the alumina
-//     correlations, the bed from T_min - 30 K to T_min + 30 K by height); the walls adiabatic.
+//     correlations, the bed from T_min - 30 K to T_min + 30 K by height); the walls adiabatic;
+//   BM_WallsStep_HertzMindlin_ContainerApart/N/threads: the container one radius clear of the bed, so
+//     that every particle is tested against every wall and none touches (the test's cost alone).
 // Counter particle_steps_per_s = N x steps / wall time, timed around a backend fence; wall_contacts:
 // the particles touching a wall. threads: OpenMP threads (0 for the CUDA backend).
 #pragma once
@@ -27,7 +29,11 @@ namespace tms_bench_walls {
 using tms_bench_sintering::TmsHeat;
 using tms_bench_sintering::TmsLaw;
 
-template <class B, class Law, bool Container>
+// Where the container's walls are: none, touching the outer layer, or one radius clear of it (every
+// particle tested, none touching: the test's own cost).
+enum class Container { none, touching, apart };
+
+template <class B, class Law, Container container>
 void walls_step(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   tms::ParticleSet bed = tms::bench::packed_bed(n);
@@ -39,7 +45,7 @@ void walls_step(benchmark::State& state) {
   }
   // The walls 0.5 % of a radius inside the outermost spheres: the bed's outer layer touches them (about
   // 6,400 spheres the cylinder, 1,500 each plane; stress-free at the start).
-  const double inset = 0.005 * bed.radius[0];
+  const double inset = (container == Container::apart ? -1.0 : 0.005) * bed.radius[0];
   radius -= inset, z_lo += inset, z_hi -= inset;
   constexpr bool sinters = std::is_same_v<Law, TmsLaw>;
   using Heat = std::conditional_t<sinters, TmsHeat, tms::NoHeat>;
@@ -57,7 +63,7 @@ void walls_step(benchmark::State& state) {
   config.guard_interval = 0;
   const B backend = tms::bench::backend_with<B>(static_cast<int>(state.range(1)));
   const typename Law::Params law = tms_bench_sintering::law_params<Law>();
-  if constexpr (Container) {
+  if constexpr (container != Container::none) {
     using Sim = tms::Simulation<B, Law, Heat, tms::Walls<tms::Plane, tms::CylinderWall>>;
     typename Sim::wall_set_type walls;
     walls.add(tms::CylinderWall{{0, 0, 0}, {0, 0, 1}, radius});
@@ -91,10 +97,11 @@ inline const bool registered = [] {
 #endif
     b->UseManualTime()->Unit(benchmark::kMillisecond);
   };
-  add("BM_WallsStep_HertzMindlin_NoWalls", &walls_step<B, tms::HertzMindlin, false>);
-  add("BM_WallsStep_HertzMindlin_Container", &walls_step<B, tms::HertzMindlin, true>);
-  add("BM_WallsStep_TmsContact_NoWalls", &walls_step<B, TmsLaw, false>);
-  add("BM_WallsStep_TmsContact_Container", &walls_step<B, TmsLaw, true>);
+  add("BM_WallsStep_HertzMindlin_NoWalls", &walls_step<B, tms::HertzMindlin, Container::none>);
+  add("BM_WallsStep_HertzMindlin_Container", &walls_step<B, tms::HertzMindlin, Container::touching>);
+  add("BM_WallsStep_HertzMindlin_ContainerApart", &walls_step<B, tms::HertzMindlin, Container::apart>);
+  add("BM_WallsStep_TmsContact_NoWalls", &walls_step<B, TmsLaw, Container::none>);
+  add("BM_WallsStep_TmsContact_Container", &walls_step<B, TmsLaw, Container::touching>);
   return true;
 }();
 }  // namespace tms_bench_walls
