@@ -89,11 +89,12 @@ struct WallContacts {
   static TMS_HD TMS_INLINE void add(const Constants& c, const View& p, int i, Sums& sum) {
     visit<AddOp>(c, p, i, sum, std::make_index_sequence<kinds>{});
   }
-  // At the start of a run (at_start) or after a restore that did not hold them: every slot's state.
+  // At the start of a run: particle i's slots, the touching ones with the law's start state
+  // (initial_state(..., at_start = true): stress-free, eq. 16), the others empty.
   template <class View>
-  static TMS_HD TMS_INLINE void start(const Constants& c, const View& p, int i, bool at_start) {
+  static TMS_HD TMS_INLINE void start(const Constants& c, const View& p, int i) {
     Sums unused;
-    if (at_start) visit<StartOp>(c, p, i, unused, std::make_index_sequence<kinds>{});
+    visit<StartOp>(c, p, i, unused, std::make_index_sequence<kinds>{});
   }
   // Particle i's conductance to the isothermal walls [W/K] (the heat step limit).
   template <class View>

@@ -139,7 +139,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     if (!at_start || set_.empty()) return;
     const Constants cc = c;
     const view_type pv = p;
-    parallel_for(backend_, n_, TMS_LAMBDA(std::size_t i) { WallContacts<Physics>::start(cc, pv, static_cast<int>(i), true); });
+    parallel_for(backend_, n_, TMS_LAMBDA(std::size_t i) { WallContacts<Physics>::start(cc, pv, static_cast<int>(i)); });
   }
   // Before a step: walls changed between steps (set_velocity) go to the kernels.
   void before_step(Constants& c) {
