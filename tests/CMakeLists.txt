@@ -42,6 +42,9 @@ endif()
 
 add_subdirectory(headers)
 
+# tms-fire as a process: SIGKILL/SIGTERM/SIGHUP and resume, fuzzed input (tests/app/CMakeLists.txt).
+add_subdirectory(app)
+
 # The installed package, used as an outside project would: find_package(tms) + tms::openmp, and the
 # optional components this build has (tms::benchmark, tms::toml), each asked for by COMPONENTS.
 if(TMS_INSTALL)
@@ -56,6 +59,7 @@ if(TMS_INSTALL)
     COMMAND "${CMAKE_COMMAND}"
       "-DTMS_BUILD_DIR=${PROJECT_BINARY_DIR}"
       "-DTMS_CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install"
+      "-DTMS_EXAMPLE_SOURCE_DIR=${PROJECT_SOURCE_DIR}/examples/custom_model"
       "-DTMS_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check"
       "-DTMS_CONFIG=$<CONFIG>"
       "-DTMS_GENERATOR=${CMAKE_GENERATOR}"

@@ -9,12 +9,14 @@
 //   2. the schedule (tms/schedule/) runs the pairs' and the particles' physics (tms/core/step_physics.hpp):
 //      geometry, contact law and pair heat per pair; sums in a fixed order (no atomics: bit-identical
 //      runs), surface heat and integration per particle;
-//   3. with walls (tms/walls/), the moving walls advance (tms/walls/wall_system.hpp);
-//   4. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
+//   3. with heat on its own clock (tms::HeatSubsteps), the temperatures' sub-steps (tms/core/heat_substeps.hpp);
+//   4. with walls (tms/walls/), the walls' reports and the moving walls' advance (tms/walls/wall_system.hpp);
+//   5. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
 //      (tms/core/heat_stability.hpp).
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -32,6 +34,7 @@
 #include "tms/core/diagnostics.hpp"
 #include "tms/core/guard.hpp"
 #include "tms/core/heat_stability.hpp"
+#include "tms/core/heat_substeps.hpp"
 #include "tms/core/particle_arrays.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/policies.hpp"
@@ -42,6 +45,26 @@
 #include "tms/walls/wall_system.hpp"
 
 namespace tms {
+
+namespace detail {
+// Wall time between backend fences, on sampled steps only.
+template <class B>
+struct StopWatch {
+  const B& backend;
+  bool on;
+  std::chrono::steady_clock::time_point last;
+  StopWatch(const B& b, bool sampled) : backend(b), on(sampled) {
+    if (on) fence(backend), last = std::chrono::steady_clock::now();
+  }
+  void lap(double& into) {
+    if (!on) return;
+    fence(backend);
+    const auto now = std::chrono::steady_clock::now();
+    into += std::chrono::duration<double>(now - last).count();
+    last = now;
+  }
+};
+}  // namespace detail
 
 template <class B, class... Policies>
 class Simulation {
@@ -58,8 +81,10 @@ class Simulation {
   using schedule_type = typename policies::schedule;
   using storage_type = typename policies::storage;
   using materials_type = typename policies::materials;
+  using heat_integration_type = typename policies::heat_integration;
   using walls_type = typename policies::walls;
-  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type, walls_type>;
+  using physics_type =
+      StepPhysics<law_type, heat_type, integrator_type, materials_type, heat_integration_type, walls_type>;
   using state_type = typename law_type::State;
   using list_type = typename search_type::template list<B>;
   using arrays_type = ParticleArrays<B, storage_type>;
@@ -75,6 +100,11 @@ class Simulation {
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = physics_type::implicit;
   static constexpr bool heat_checked = physics_type::heat_checked;
+  // Heat on its own clock (tms::HeatSubsteps): the temperatures are sub-stepped after the step's pass.
+  static constexpr bool heat_substepped = heat_type::enabled && !physics_type::heat_in_pass;
+  static_assert(!heat_substepped || heat_type::pair_mechanisms_have_conductance,
+                "tms::HeatSubsteps integrates pair mechanisms through their conductance: every pair mechanism must "
+                "provide conductance(Params, ContactGeometry), with heat_into_i = conductance x (T_j - T_i)");
 
   // law: the law's parameters, one for every pair of materials or a table of them (tms/core/materials.hpp).
   // walls: with a Walls policy, the walls at the start (tms/walls/walls.hpp).
@@ -115,11 +145,22 @@ class Simulation {
   void step() {
     if (environment_) environment_temperature_ = environment_(time_);
     constants_.environment_temperature = environment_temperature_;
+    const bool sampled = config_.profile_interval && steps_ % config_.profile_interval == 0;
+    detail::StopWatch<B> watch(backend_, sampled);
     if constexpr (integrator_type::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
+    watch.lap(profile_.list);
     if constexpr (has_walls) walls_.before_step(constants_);
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
-    if constexpr (has_walls) walls_.after_step(particles_.view(), constants_, config_.time_step);
+    watch.lap(profile_.pass);
+    if constexpr (heat_substepped)
+      substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
+    watch.lap(profile_.heat);
+    if constexpr (has_walls) {  // the walls' reports and motion
+      walls_.after_step(particles_.view(), constants_, config_.time_step);
+      watch.lap(profile_.pass);
+    }
+    profile_.samples += sampled;
     time_ += config_.time_step;
     ++steps_;
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -168,11 +209,15 @@ class Simulation {
   // The walls (tms/walls/wall_system.hpp): their reports, where they are, their velocity or pressure.
   wall_system_type& walls() { return walls_; }
   const wall_system_type& walls() const { return walls_; }
+  // Heat on its own clock: the sub-steps taken (the last step's, the most, the mean) and the last limit.
+  const HeatSubstepStats& heat_substeps() const { return substepper_.stats(); }
+  // The sampled steps' parts (config.profile_interval).
+  const StepProfile& profile() const { return profile_; }
   // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
     return particles_.memory_bytes() + list_.memory_bytes() + contacts_.memory_bytes() + engine_.memory_bytes() +
-           walls_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
+           walls_.memory_bytes() + substepper_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
   }
 
   std::vector<ContactRecord<state_type>> contacts() const {
@@ -198,7 +243,7 @@ class Simulation {
   // Stops the run on NaN/Inf or on a particle that moves more than max_step_displacement radii per step,
   // and re-checks the heat step limit (c_p, kappa and the necks change it as the run goes).
   void guard() {
-    if constexpr (heat_checked)
+    if constexpr (heat_checked && !heat_substepped)
       if (config_.check_heat_stability) check_heat_step();
     if (largest_step_displacement(backend_, particles_.view(), config_.time_step) <= config_.max_step_displacement) return;
     report_instability(particles(), config_.time_step, config_.max_step_displacement, steps_, time_);
@@ -223,6 +268,7 @@ class Simulation {
     } else {
       (void)walls;
     }
+    if constexpr (heat_substepped) substepper_.resize(particles_.size());
     rebuild(!restoring);
     if constexpr (heat_checked)
       if (config_.check_heat_stability) check_heat_step();
@@ -274,8 +320,20 @@ class Simulation {
                                   "; allowed: finite and >= 0 m");
   }
 
+  // The explicit update: dt below the limit. Heat on its own clock: the sub-steps it needs within the
+  // policy's bound (the first step's count; every step checks its own).
   void check_heat_step() {
     const double limit = max_stable_heat_step();
+    if constexpr (heat_substepped) {
+      if (limit > 0 && !(config_.time_step <= heat_integration_type::max_substeps * heat_integration_type::safety * limit))
+        throw HeatStepError("tms::Simulation: the heat equation needs " +
+                               std::to_string(config_.time_step / (heat_integration_type::safety * limit)) +
+                               " sub-steps of the step dt = " + std::to_string(config_.time_step) + " s (its stability limit " +
+                               "min_i C_i / sum_j G_ij is " + std::to_string(limit) + " s), more than the " +
+                               std::to_string(heat_integration_type::max_substeps) + " allowed: use a smaller time step" +
+                               heat_step_advice() + ".", steps_, time_, config_.time_step, limit);
+      if (limit > 0) return;
+    }
     if (!(limit > 0)) {
       std::ostringstream s;
       s << "tms::Simulation: the heat equation has no positive stable time step at step " << steps_ << " (min_i C_i / "
@@ -289,7 +347,7 @@ class Simulation {
       s << "tms::Simulation: time step " << config_.time_step << " s is too large for the heat equation: the "
         << "explicit temperature update (eq. 11) is stable only for dt < min_i C_i / sum_j G_ij = " << limit
         << " s at step " << steps_ << ". Use a time step below " << 0.9 * limit << " s" << heat_step_advice() << ".";
-      throw InstabilityError(s.str());
+      throw HeatStepError(s.str(), steps_, time_, config_.time_step, limit);
     }
   }
   // What else lowers the limit: the conduction scaling where the contacts bind, the surface terms
@@ -326,7 +384,8 @@ class Simulation {
     if (at_start) contacts_.start(backend_, list_, particles_.view(), constants_);
     else contacts_.carry_over(backend_, list_);
     engine_.resize(n, list_.pair_count());
-    if constexpr (heat_checked)
+    if constexpr (physics_type::stores_conductance) contacts_.conductance.resize(list_.pair_count());
+    if constexpr (heat_checked && !heat_substepped)
       if (!at_start && config_.check_heat_stability) check_heat_step();
   }
 
@@ -340,6 +399,8 @@ class Simulation {
   contacts_type contacts_;
   engine_type engine_;
   wall_system_type walls_;
+  HeatSubstepper<physics_type, B, storage_type> substepper_;
+  StepProfile profile_;
   vec<double> pair_conductance_;               // max_stable_heat_step's G_ij
   vec<typename law_type::Params> law_device_;  // the law table on the backend (several materials)
   double time_ = 0.0, environment_temperature_ = 298.15;

@@ -35,6 +35,10 @@ inline void assign_node(const std::string& where, const ScenarioField& f, const 
         using T = std::remove_pointer_t<decltype(ref)>;
         if constexpr (std::is_same_v<T, double>) {
           double v;
+          if (auto w = n.as_string(); w && f.word && w->get() == f.word) {  // the word that stands for the number
+            *ref = 0.0;
+            return;
+          }
           if (auto d = n.as_floating_point()) v = d->get();
           else if (auto i = n.as_integer()) v = static_cast<double>(i->get());
           else wrong_type("a number");
@@ -131,10 +135,17 @@ inline void apply_scenario_table(Scenario& s, const toml::table& root, const std
   }
 }
 
-// Reads a scenario file over the defaults (MODEL.md) and checks it.
+// Reads a scenario file over the defaults (MODEL.md) and checks it. A relative [sample] file is taken
+// relative to the scenario file and stored as an absolute path, so that the scenario means the same
+// from any working folder (and its resolved copy can be moved).
 inline Scenario read_scenario(const std::filesystem::path& path, Scenario base = {}) {
   const std::string where = path.string();
-  if (!std::filesystem::exists(path)) throw ScenarioError(where + ": no such file");
+  std::error_code ec;
+  const std::filesystem::file_status status = std::filesystem::status(path, ec);
+  if (!std::filesystem::exists(status)) throw ScenarioError(where + ": no such file");
+  if (std::filesystem::is_directory(status)) throw ScenarioError(where + ": is a folder, not a scenario file (TOML)");
+  if (!std::filesystem::is_regular_file(status))
+    throw ScenarioError(where + ": is not a regular file (a device, pipe or socket), not a scenario file (TOML)");
   toml::table root;
   try {
     root = toml::parse_file(path.string());
@@ -144,7 +155,7 @@ inline Scenario read_scenario(const std::filesystem::path& path, Scenario base =
   }
   apply_scenario_table(base, root, where);
   if (base.sample.source == "file" && !base.sample.file.empty() && std::filesystem::path(base.sample.file).is_relative())
-    base.sample.file = (path.parent_path() / base.sample.file).lexically_normal().string();
+    base.sample.file = std::filesystem::absolute(path.parent_path() / base.sample.file).lexically_normal().string();
   validate_scenario(base, where);
   return base;
 }

@@ -117,9 +117,8 @@ struct WallContacts {
     g.effective_radius = R;
     g.effective_mass = p.mass[i];
     g.relative_velocity = w.velocity - static_cast<Vec3>(p.velocity[i]);
-    g.angular_velocity_i = p.angular_velocity[i];
-    g.angular_velocity_j = Vec3{};
-    g.contact_velocity = g.relative_velocity - cross(g.angular_velocity_i, s.distance * g.normal);  // arm R - delta
+    const Vec3 w_i = p.angular_velocity[i];
+    g.contact_velocity = g.relative_velocity - cross(w_i, s.distance * g.normal);  // arm R - delta
     g.temperature_i = p.temperature[i];
     g.conductivity_i = p.conductivity[i];
     g.temperature_j = w.isothermal ? w.temperature : g.temperature_i;
@@ -142,7 +141,7 @@ struct WallContacts {
     if constexpr (Physics::heat_gapped) return c.heat_range;
     else return (void)c, 0.0;
   }
-  // The wall side of a law's own particle fields: their defaults (a wall has none of its own).
+  // The wall side of a law's pair_fields: their defaults (a wall has none of its own; its spin is 0).
   template <class View, class... F>
   static TMS_HD TMS_INLINE void load_fields(const View& p, int i, ContactGeometryWith<F...>& g) {
     ((g.template values<F>() = {p.template get<F>()[i], default_value<F>()}), ...);
