@@ -6,7 +6,9 @@
 //   Q_i = sum_j G_ij (T_j - T_i) + the surface mechanisms' heat at T_i,   T_i += h Q_i / (m_i c_p(T_i))
 //
 // with n = ceil(dt / (safety x min_i C_i / sum_j G_ij)) (the surface's linearised conductance counted in
-// the sum), so every sub-step is stable; after the last, kappa(T) is refreshed. Each contact's exchange
+// the sum), so every sub-step is stable; isothermal walls (tms/walls/) enter like pairs whose partner's
+// temperature is fixed: their conductances G_w, stored by the pass, add G_w (T_w - T_i) to Q_i after the
+// pairs and count in the sum; after the last, kappa(T) is refreshed. Each contact's exchange
 // enters its two particles with opposite signs (the same products, negated), so conduction conserves heat
 // to rounding; the pairs are summed in the fixed order of the explicit update, which n = 1 reproduces bit
 // for bit. The pair mechanisms must be linear in T_j - T_i at fixed conductance (conduction is).
@@ -55,7 +57,7 @@ class HeatSubstepper {
       (void)G;  // nvcc: capture before use inside if constexpr
       (void)l;
       const int i = static_cast<int>(ii);
-      double sum = Physics::surface_conductance(c, p, i);
+      double sum = Physics::environment_conductance(c, p, i) + Physics::stored_wall_conductance(c, i);
       if constexpr (Heat::has_pair_mechanisms) {
         for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
         for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
@@ -122,6 +124,7 @@ class HeatSubstepper {
           q -= G[k] * (T - p.temperature[l.first[k]]);
         }
       }
+      Physics::add_wall_substep_heat(c, i, T, n, first, q);  // isothermal walls (nothing without)
       if constexpr (Heat::has_particle_mechanisms)
         q += Heat::particle_heat(c.heat, SurfaceContext{p.radius[i], T, c.environment_temperature, p.flags[i]});
       const int m = Physics::material_of(p, i);

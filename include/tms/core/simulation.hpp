@@ -156,7 +156,7 @@ class Simulation {
     if constexpr (heat_substepped)
       substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
     watch.lap(profile_.heat);
-    if constexpr (has_walls) {  // the walls' reports and motion
+    if constexpr (has_walls) {  // the walls' reports (their heat flow: the sub-steps' mean) and motion
       walls_.after_step(particles_.view(), constants_, config_.time_step);
       watch.lap(profile_.pass);
     }

@@ -361,11 +361,31 @@ struct StepPhysics {
     make_geometry(p, i, j, c.dt, geo);
     return geo.overlap > -heat_range_of(c) ? Heat::pair_conductance(c.heat, geo) : 0.0;
   }
+  // surface_conductance counts the isothermal walls' at the current positions; environment_conductance
+  // is the surface mechanisms' alone.
   template <class View>
   static TMS_HD TMS_INLINE double surface_conductance(const Constants& c, const View& p, int i) {
-    const double g = Heat::particle_conductance(c.heat, SurfaceContext{p.radius[i], p.temperature[i], c.environment_temperature, p.flags[i]});
+    const double g = environment_conductance(c, p, i);
     if constexpr (has_walls) return g + WallContacts<StepPhysics>::conductance(c, p, i);  // to isothermal walls
     else return g;
+  }
+  template <class View>
+  static TMS_HD TMS_INLINE double environment_conductance(const Constants& c, const View& p, int i) {
+    return Heat::particle_conductance(c.heat, SurfaceContext{p.radius[i], p.temperature[i], c.environment_temperature, p.flags[i]});
+  }
+
+  // ---- heat on its own clock (tms/core/heat_substeps.hpp) ---------------------------------------
+  // The isothermal walls' conductance to particle i that the step's pass stored [W/K] (0 without walls).
+  static TMS_HD TMS_INLINE double stored_wall_conductance(const Constants& c, int i) {
+    if constexpr (has_walls && stores_conductance) return WallContacts<StepPhysics>::stored_conductance(c, i);
+    else return (void)c, (void)i, 0.0;
+  }
+  // Adds the isothermal walls' heat into particle i at its sub-step temperature T to q, after its pairs
+  // (the explicit update's order); n sub-steps in the step, `first` the first of them. Nothing without walls.
+  static TMS_HD TMS_INLINE void add_wall_substep_heat(const Constants& c, int i, double T, double n, bool first,
+                                                      double& q) {
+    if constexpr (has_walls && stores_conductance) WallContacts<StepPhysics>::add_substep_heat(c, i, T, n, first, q);
+    else (void)c, (void)i, (void)T, (void)n, (void)first, (void)q;
   }
   template <class View>
   static TMS_HD TMS_INLINE double heat_capacity(const Constants& c, const View& p, int i) {

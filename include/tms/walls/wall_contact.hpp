@@ -14,6 +14,12 @@
 // written by that particle alone, so the walls need no atomics and runs stay bit-identical. A slot's
 // action (the force, torque and heat the wall receives) is kept for the walls' outputs, which are
 // reduced from it deterministically (tms/walls/wall_system.hpp).
+//
+// Heat on its own clock (tms::HeatSubsteps, tms/core/heat_substeps.hpp): the step's pass stores each
+// slot's conductance G_w (0 where no heat flows) instead of its heat; every sub-step then adds
+// G_w (T_w - T_i) to the particle's heat, in the walls' order after its pairs (so that one sub-step is
+// the explicit update bit for bit), and the slot's heat flow is the sub-steps' mean. The stored G_w
+// enter the sub-step count's stability limit (stored_conductance).
 #pragma once
 
 #include <cmath>
@@ -59,6 +65,7 @@ struct WallData {
   State* state = nullptr;                 // per slot: the law's history
   unsigned char* flag = nullptr;          // per slot: 0, wall_live_flag or wall_heat_only_flag
   WallAction<Implicit>* action = nullptr; // per slot
+  double* conductance = nullptr;          // per slot: G_w [W/K] of this step (heat sub-stepped only)
   std::size_t particles = 0;              // slots per wall row
 };
 
@@ -102,6 +109,29 @@ struct WallContacts {
     Sums s;
     visit<ConductanceOp>(c, p, i, s, std::make_index_sequence<kinds>{});
     return s.heat;
+  }
+
+  // Heat sub-stepped: the conductance to the isothermal walls that this step's pass stored [W/K].
+  static TMS_HD TMS_INLINE double stored_conductance(const Constants& c, int i) {
+    double sum = 0.0;
+    visit_slots(c, i, [&](const auto& w, std::size_t slot) {
+      (void)w;
+      sum += c.walls.conductance[slot];
+    });
+    return sum;
+  }
+  // Heat sub-stepped: adds the walls' heat at the sub-step's temperature T of particle i to q, and
+  // keeps each slot's share of the step's mean heat flow into the wall (first: the step's first
+  // sub-step, n: their count).
+  static TMS_HD TMS_INLINE void add_substep_heat(const Constants& c, int i, double T, double n, bool first, double& q) {
+    visit_slots(c, i, [&](const auto& w, std::size_t slot) {
+      const double G = c.walls.conductance[slot];
+      if (G == 0.0) return;  // no heat flows (adiabatic, apart, or no isothermal contact)
+      const double qw = G * (w.temperature - T);  // into the particle
+      q += qw;
+      const double into_wall = -(qw / n);
+      c.walls.action[slot].heat = first ? into_wall : c.walls.action[slot].heat + into_wall;
+    });
   }
 
   // The geometry of particle i against wall w whose surface is s (tms/contact/geometry.hpp).
@@ -161,8 +191,24 @@ struct WallContacts {
   template <class Op, std::size_t K, class View>
   static TMS_HD TMS_INLINE void visit_kind(const Constants& c, const View& p, int i, Sums& sum) {
     const auto& kind = detail::pack_get<K>(c.walls.kinds);
-    for (int k = 0; k < kind.count; ++k)
-      Op::apply(c, p, i, kind.walls[k], static_cast<std::size_t>(kind.first + k) * c.walls.particles + static_cast<std::size_t>(i), sum);
+    for (int k = 0; k < kind.count; ++k) Op::apply(c, p, i, kind.walls[k], slot_of(c, kind.first + k, i), sum);
+  }
+  static TMS_HD TMS_INLINE std::size_t slot_of(const Constants& c, int row, int i) {
+    return static_cast<std::size_t>(row) * c.walls.particles + static_cast<std::size_t>(i);
+  }
+  // Runs f(wall, slot) on particle i's slots, in the same order as visit.
+  template <class F>
+  static TMS_HD TMS_INLINE void visit_slots(const Constants& c, int i, F&& f) {
+    visit_slots_of(c, i, f, std::make_index_sequence<kinds>{});
+  }
+  template <class F, std::size_t... K>
+  static TMS_HD TMS_INLINE void visit_slots_of(const Constants& c, int i, F& f, std::index_sequence<K...>) {
+    (visit_slots_of_kind<K>(c, i, f), ...);
+  }
+  template <std::size_t K, class F>
+  static TMS_HD TMS_INLINE void visit_slots_of_kind(const Constants& c, int i, F& f) {
+    const auto& kind = detail::pack_get<K>(c.walls.kinds);
+    for (int k = 0; k < kind.count; ++k) f(kind.walls[k], slot_of(c, kind.first + k, i));
   }
 
   // Which mechanisms act at this overlap: the law (within its range), heat (an isothermal wall within
@@ -184,6 +230,7 @@ struct WallContacts {
       bool law_acts, heat_acts;
       acting(c, w, overlap, law_acts, heat_acts);
       unsigned char* flag = c.walls.flag;
+      if constexpr (Physics::stores_conductance) c.walls.conductance[slot] = 0.0;  // set below where heat flows
       if (!law_acts && !heat_acts) {
         if (flag[slot] != 0) {  // the contact has just ended: nothing acts any more
           flag[slot] = 0;
@@ -222,9 +269,13 @@ struct WallContacts {
       }
       if constexpr (Heat::has_pair_mechanisms) {
         if (heat_acts) {
-          const double q = Heat::pair_heat(c.heat, g);  // into the particle
-          sum.heat += q;
-          a.heat = -q;
+          if constexpr (Physics::heat_in_pass) {
+            const double q = Heat::pair_heat(c.heat, g);  // into the particle
+            sum.heat += q;
+            a.heat = -q;
+          } else {
+            c.walls.conductance[slot] = Heat::pair_conductance(c.heat, g);  // the sub-steps' (a.heat: theirs)
+          }
         }
       }
       flag[slot] = law_acts ? wall_live_flag : wall_heat_only_flag;

@@ -11,7 +11,7 @@
 // A report's forces are those of the last step: the law's forces on the wall and, for implicit
 // (sintering) laws, the dashpots' C (v_i - v_w) with the particles' velocities after that step.
 // Memory: one slot per (particle, wall): the law's state, a flag and the action (56 B, 120 B with an
-// implicit law) per particle and wall.
+// implicit law) per particle and wall, and 8 B more for its conductance where heat is sub-stepped.
 #pragma once
 
 #include <array>
@@ -128,6 +128,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     state_.resize(slots);
     flag_.resize(slots);
     action_.resize(slots);
+    if constexpr (Physics::stores_conductance) conductance_.resize(slots);
     dirty_ = true;
   }
 
@@ -241,7 +242,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
   }
 
   std::size_t memory_bytes() const {
-    std::size_t b = allocated_bytes(state_, flag_, action_);
+    std::size_t b = allocated_bytes(state_, flag_, action_, conductance_);
     std::apply([&](const auto&... d) { ((b += allocated_bytes(d)), ...); }, device_);
     return b;
   }
@@ -381,6 +382,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     c.walls.state = raw(state_);
     c.walls.flag = raw(flag_);
     c.walls.action = raw(action_);
+    if constexpr (Physics::stores_conductance) c.walls.conductance = raw(conductance_);
     c.walls.particles = n_;
     dirty_ = false;
   }
@@ -422,6 +424,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
   vec<state_type> state_;
   vec<unsigned char> flag_;
   vec<action_type> action_;
+  vec<double> conductance_;  // per slot: G_w of the step (heat sub-stepped only; else empty)
   std::size_t n_ = 0;
   view_type view_{};  // the particles as the last step left them (the implicit dashpots' velocities)
   bool dirty_ = true;
