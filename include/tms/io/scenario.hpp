@@ -26,6 +26,8 @@
 #include <variant>
 #include <vector>
 
+#include "tms/io/scenario_wall.hpp"
+
 namespace tms {
 
 struct ScenarioError : std::runtime_error {
@@ -119,6 +121,8 @@ struct Scenario {
     std::int64_t histogram_bins = 20;       // neck-size histogram bins over r_c/R in [0, 1]
     bool plots = true;                      // run scripts/plot_fire.py at the end if python3 + matplotlib exist
   } output;
+  // Walls, substrates and punches: [[walls]] tables, one per wall (keys: tms/io/scenario_walls.hpp).
+  std::vector<ScenarioWall> walls;
 
   // Derived values.
   double ramp_time() const {
@@ -387,6 +391,10 @@ std::string format_value(const ScenarioField& f, Quote quote) {
 }
 }  // namespace detail
 
+namespace detail {
+inline std::string wall_reference_rows();  // tms/io/scenario_walls.hpp
+}  // namespace detail
+
 // A Markdown table of every key: section, key, default, unit, allowed, meaning (docs/fast_firing.md).
 inline std::string scenario_reference_table() {
   Scenario s;
@@ -398,9 +406,11 @@ inline std::string scenario_reference_table() {
     out << "| `" << f.section << "." << f.key << "` | `" << value << "` | " << f.unit << " | " << range << " | " << f.doc
         << " |\n";
   });
+  out << detail::wall_reference_rows();  // each [[walls]] table's keys
   return out.str();
 }
 
 }  // namespace tms
 
 #include "tms/io/scenario_checks.hpp"  // validate_scenario(): the checks across keys
+#include "tms/io/scenario_walls.hpp"   // the [[walls]] keys and their checks

@@ -26,7 +26,10 @@ inline bool is_whole_steps(double time, double dt) {
 }
 
 // Cross-key consistency (each message names the keys involved).
+inline void validate_walls(const Scenario& sc, const std::string& where);  // tms/io/scenario_walls.hpp
+
 inline void validate_scenario(const Scenario& sc, const std::string& where) {
+  validate_walls(sc, where);
   auto fail = [&](const std::string& what) { detail::scenario_fail(where, what); };
   const auto& a = sc.sample;
   using detail::format_number;

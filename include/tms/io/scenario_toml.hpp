@@ -101,12 +101,52 @@ inline std::string line_of(const toml::node& n) {
 
 }  // namespace detail
 
+namespace detail {
+// The [[walls]] array of tables: every wall from the defaults of a ScenarioWall and its keys.
+inline std::vector<ScenarioWall> read_walls(const toml::node& node, const std::string& where) {
+  const toml::array* arr = node.as_array();
+  if (!arr || !arr->is_array_of_tables())
+    scenario_fail(where + line_of(node), "walls are [[walls]] tables, one per wall (e.g. [[walls]] shape = \"plane\"), "
+                                         "not a [walls] section or a value");
+  std::vector<ScenarioWall> walls;
+  for (const toml::node& e : *arr) {
+    ScenarioWall w;
+    const std::string who = " ([[walls]] " + std::to_string(walls.size() + 1) + ")";
+    for (auto&& [key_k, value] : *e.as_table()) {
+      const std::string key(key_k.str()), at = where + line_of(value) + who;
+      bool found = false;
+      visit_wall_fields(w, [&](const ScenarioField& f) {
+        if (found || key != f.key) return;
+        found = true;
+        assign_node(at, f, value);
+      });
+      if (!found) {
+        std::string best;
+        std::size_t bd = std::numeric_limits<std::size_t>::max();
+        visit_wall_fields(w, [&](const ScenarioField& f) {
+          if (const std::size_t d = edit_distance(key, f.key); d < bd) bd = d, best = f.key;
+        });
+        scenario_fail(at, "unknown key '" + key + "' in [[walls]]; did you mean " + best + "?");
+      }
+    }
+    walls.push_back(w);
+  }
+  return walls;
+}
+}  // namespace detail
+
 // Applies the keys of a parsed TOML table to `s`; `where` (a file name) prefixes every message.
 inline void apply_scenario_table(Scenario& s, const toml::table& root, const std::string& where) {
   const auto sections = scenario_sections();
   for (auto&& [sec_key, sec_node] : root) {
     const std::string sec(sec_key.str());
     const std::string at = where + detail::line_of(sec_node);
+    if (sec == "walls") {
+      if (where.starts_with("--set"))
+        detail::scenario_fail(where, "the [[walls]] tables are given in the scenario file, not with --set");
+      s.walls = detail::read_walls(sec_node, where);
+      continue;
+    }
     if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
       std::string best;
       std::size_t bd = std::numeric_limits<std::size_t>::max();
@@ -114,7 +154,7 @@ inline void apply_scenario_table(Scenario& s, const toml::table& root, const std
         if (const std::size_t d = detail::edit_distance(sec, c); d < bd) bd = d, best = c;
       if (!sec_node.is_table())
         detail::scenario_fail(at, "unknown top-level key '" + sec + "'; every key belongs to a section such as [" + best +
-                                      "] (sections: sample, material, contact, sintering, heat, scaling, furnace, time, output)");
+                                      "] (sections: sample, material, powder2, contact, sintering, heat, scaling, furnace, time, output, and [[walls]] tables)");
       detail::scenario_fail(at, "unknown section [" + sec + "]; did you mean [" + best + "]?");
     }
     const toml::table* tbl = sec_node.as_table();
@@ -193,12 +233,7 @@ inline std::string scenario_to_toml(const Scenario& sc) {
   Scenario s = sc;
   std::ostringstream out;
   out << "# tms-fire scenario, every key resolved (SI units). Rerun with: tms-fire scenario.resolved.toml\n";
-  std::string current;
-  visit_fields(s, [&](const detail::ScenarioField& f) {
-    if (current != f.section) {
-      out << "\n[" << f.section << "]\n";
-      current = f.section;
-    }
+  auto key_line = [&](const detail::ScenarioField& f) {
     const std::string value = detail::format_value(f, [](const std::string& v) {
       std::ostringstream q;
       q << toml::value<std::string>(v);  // TOML quoting and escapes
@@ -207,7 +242,19 @@ inline std::string scenario_to_toml(const Scenario& sc) {
     std::string line = std::string(f.key) + " = " + value;
     if (line.size() < 40) line.resize(40, ' ');
     out << line << " # " << (*f.unit ? std::string("[") + f.unit + "] " : std::string()) << f.doc << "\n";
+  };
+  std::string current;
+  visit_fields(s, [&](const detail::ScenarioField& f) {
+    if (current != f.section) {
+      out << "\n[" << f.section << "]\n";
+      current = f.section;
+    }
+    key_line(f);
   });
+  for (ScenarioWall& w : s.walls) {  // each wall, every key
+    out << "\n[[walls]]\n";
+    visit_wall_fields(w, key_line);
+  }
   return out.str();
 }
 
