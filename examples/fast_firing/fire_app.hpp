@@ -16,6 +16,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 
 #include <unistd.h>
 
@@ -36,6 +37,7 @@
 #include "fire_plan.hpp"
 #include "fire_report.hpp"
 #include "fire_state.hpp"
+#include "fire_walls.hpp"
 
 namespace fire {
 
@@ -84,11 +86,15 @@ void check_read_body(const Sim& sim, const std::string& file) {
 }
 
 // `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
-// scenario.resolved.toml and hashed into the checkpoint signature.
-template <class B, class Props, int Powders>
+// scenario.resolved.toml and hashed into the checkpoint signature. WithWalls: the scenario's [[walls]]
+// (fire_walls.hpp), with Powders = 2 and the walls' two materials after the powders'.
+template <class B, class Props, int Powders, bool WithWalls = false>
 int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
+  static_assert(!WithWalls || Powders == 2, "fire::run_with: a run with walls has the law table of two powders and two walls");
   using Heat = HeatModel<PropertiesOf<Props, Powders>>;
-  using Sim = tms::Simulation<B, Law, Heat, tms::Materials<Powders>, HeatIntegration>;
+  using Materials = tms::Materials<WithWalls ? Powders + wall_material_slots : Powders>;
+  using Sim = std::conditional_t<WithWalls, tms::Simulation<B, Law, Heat, Materials, HeatIntegration, WallShapes>,
+                                 tms::Simulation<B, Law, Heat, Materials, HeatIntegration>>;
   std::ostream& err = *opt.err;
   const bool resuming = !opt.resume_dir.empty();
 
@@ -108,6 +114,7 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
 
   // 3. the set-up: the body or the checkpoint, the simulation, the checks
   RunState st;
+  if constexpr (WithWalls) st.use_walls(sc.walls.size());
   tms::Checkpoint<State> cp;
   tms::ParticleSet green;
   double last_checkpoint_time = -1;
@@ -145,14 +152,25 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   cfg.time_step = plan.dt;
   cfg.density = sc.material.density;
   if constexpr (Powders == 2) cfg.material_densities = {sc.material.density, sc.powder2.density};
+  if constexpr (WithWalls) cfg.material_densities = {sc.material.density, sc.powder2.density, sc.material.density, sc.material.density};
   cfg.mass_scale = sc.scaling.mass_scale;
   cfg.skin = sc.time.skin;
   cfg.check_heat_stability = false;  // check_heat_step: the same check, with advice in the scenario's keys
   cfg.profile_interval = 100;        // the heat sub-steps' share of the step time, for the report
   const tms::FurnaceProgram furnace = make_furnace(sc);
   cfg.environment_temperature = furnace.temperature(resuming ? cp.time : 0.0);
-  const auto law = make_laws<Powders>(sc);
-  Sim sim = resuming ? Sim(backend, cp, law, heat, cfg) : Sim(backend, green, law, heat, cfg);
+  if constexpr (WithWalls)  // placed on the green body at the start; a resumed run's as they were placed
+    if (!resuming) st.wall_placement = place_walls(sc, green, plan.unscaled_radius);
+  Sim sim = [&]() -> Sim {
+    if constexpr (WithWalls) {
+      const FireWallSet walls = make_walls(sc, st.wall_placement);
+      const auto law = make_wall_laws(sc);
+      return resuming ? Sim(backend, cp, law, heat, cfg, walls) : Sim(backend, green, law, heat, cfg, walls);
+    } else {
+      const auto law = make_laws<Powders>(sc);
+      return resuming ? Sim(backend, cp, law, heat, cfg) : Sim(backend, green, law, heat, cfg);
+    }
+  }();
   sim.set_environment([furnace](double t) { return furnace.temperature(t); });
   if (!resuming && !generated) check_read_body(sim, sc.sample.file);
   check_heat_step<Heat>(sim, heat, sc, plan.scaling, sim.environment_temperature());
@@ -160,12 +178,15 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   if (!resuming) {  // the reference of every series row: the sample's size and solid volume now
     st.reference.initial = tms::sample_dimensions(sim);
     st.reference.initial_density = tms::solid_volume(sim.particles(), sim.contacts()) / st.reference.initial.volume;
+    if constexpr (WithWalls) st.reference.initial_layers = tms::end_layer_diameters(sim, layer_thickness(plan.unscaled_radius));
     try {
       (void)series_row(st.series, observe(sim, st.reference, 0.0, furnace.temperature(0.0), plan.unscaled_radius));
     } catch (const NonFiniteValue& e) {
       throw std::runtime_error(std::string("the first row: ") + e.what() + ". Likely cause: " + e.cause);
     }
   }
+  if constexpr (WithWalls)
+    if (!opt.quiet) err << "tms-fire: walls at the start:\n" << wall_report(sc, sim, st.wall_placement);
   if (opt.dry_run) {
     *opt.out << dry_run_report(resolved, sc, plan);
     return exit_ok;
@@ -184,10 +205,14 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   return run.run();
 }
 
-// The simulation's type from the scenario: the properties (alumina correlations or constants) and one
-// powder or two ([powder2] volume_fraction > 0: tms::Materials<2>).
+// The simulation's type from the scenario: the properties (alumina correlations or constants), one
+// powder or two ([powder2] volume_fraction > 0: tms::Materials<2>), and walls or none ([[walls]]:
+// tms::Materials<4>, fire_walls.hpp).
 template <class B>
 int run_backend(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
+  if (!sc.walls.empty())
+    return sc.material.properties == "constant" ? run_with<B, tms::ConstantProperties, 2, true>(backend, opt, sc, resolved)
+                                                : run_with<B, tms::AluminaProperties, 2, true>(backend, opt, sc, resolved);
   const bool two = sc.powder2.volume_fraction > 0;
   if (sc.material.properties == "constant")
     return two ? run_with<B, tms::ConstantProperties, 2>(backend, opt, sc, resolved)

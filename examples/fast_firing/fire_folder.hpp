@@ -47,8 +47,15 @@ inline std::string snapshot_name(std::size_t step, const char* extension) {
   return name;
 }
 
+// The walls' snapshot beside particles_<step>.vtu (a run with walls).
+inline std::string wall_snapshot_name(std::size_t step) {
+  char name[64];
+  std::snprintf(name, sizeof name, "walls_%09zu.vtp", step);
+  return name;
+}
+
 // Whether `name` is a file a tms-fire run writes: scenario.resolved.toml, the tables, the checkpoint,
-// the PVD index, snapshots particles_<digits>.vtu/.csv and the plots (fig<digits>_<words>.png,
+// the PVD index, snapshots particles_<digits>.vtu/.csv and walls_<digits>.vtp, and the plots (fig<digits>_<words>.png,
 // necks.png) of scripts/plot_fire.py.
 inline bool is_run_file(const std::string& name) {
   const RunState state;
@@ -64,6 +71,7 @@ inline bool is_run_file(const std::string& name) {
   };
   if (n.starts_with("particles_") && (n.ends_with(".vtu") || n.ends_with(".csv")))
     return digits(n.substr(10, n.size() - 14));
+  if (n.starts_with("walls_") && n.ends_with(".vtp")) return digits(n.substr(6, n.size() - 10));
   if (n.starts_with("fig") && n.ends_with(".png")) {
     const std::string_view mid = n.substr(3, n.size() - 7);
     const std::size_t k = mid.find('_');

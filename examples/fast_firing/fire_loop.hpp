@@ -19,6 +19,7 @@
 #include <tms/io/checkpoint.hpp>
 #include <tms/io/particle_csv.hpp>
 #include <tms/io/vtk.hpp>
+#include <tms/io/wall_vtk.hpp>
 
 #include "fire_folder.hpp"
 #include "fire_options.hpp"
@@ -184,6 +185,14 @@ class FiringRun {
       const std::string name = snapshot_name(step, "vtu");
       writer_.submit([path = dir_ / name, p, f = std::move(fields)] { tms::write_vtu(path, p, f); });
       st_.snapshots.push_back({t, name});
+      if constexpr (Sim::has_walls) {  // the walls where they are now, part 1 of the same time in the PVD
+        const std::string walls = wall_snapshot_name(step);
+        writer_.submit([path = dir_ / walls, text = tms::walls_vtp_text(sim_.walls().set(), sim_.walls().reports(),
+                                                                       tms::bounding_box(p))] {
+          tms::write_file_atomic(path, text);
+        });
+        st_.snapshots.push_back({t, walls, 1});
+      }
     }
     if (what.csv) writer_.submit([path = dir_ / snapshot_name(step, "csv"), p] { tms::io::write_particle_csv(path, p); });
     return ob;

@@ -55,11 +55,12 @@ using State = Law::State;
 template <class Props, int Powders>
 using PropertiesOf = std::conditional_t<Powders == 1, Props, tms::PerMaterial<Props, Props>>;
 
-// The TMS law for a pair of materials with these elastic constants, and the scenario's others.
-inline Law::Params make_law(const tms::Scenario& s, double E_i, double nu_i, double E_j, double nu_j) {
+// The TMS law for a pair of materials with these elastic constants (and friction mu), and the
+// scenario's others.
+inline Law::Params make_law(const tms::Scenario& s, double E_i, double nu_i, double E_j, double nu_j, double mu) {
   Law::Params p = Law::make(s.material.youngs_modulus, s.material.poisson_ratio, s.contact.restitution, s.contact.friction,
                             s.sintering.minimum_temperature, s.sintering.max_neck_ratio);
-  p.elastic = tms::HertzMindlin::make(E_i, nu_i, E_j, nu_j, s.contact.restitution, s.contact.friction);
+  p.elastic = tms::HertzMindlin::make(E_i, nu_i, E_j, nu_j, s.contact.restitution, mu);
   p.repulsion = tms::HertzRepulsion::make(p.elastic, s.sintering.max_neck_ratio);
   auto& k = p.sintering;
   k.alpha = s.sintering.alpha;
@@ -71,6 +72,9 @@ inline Law::Params make_law(const tms::Scenario& s, double E_i, double nu_i, dou
   k.activation_energy = s.sintering.activation_energy;
   tms::validate(p);
   return p;
+}
+inline Law::Params make_law(const tms::Scenario& s, double E_i, double nu_i, double E_j, double nu_j) {
+  return make_law(s, E_i, nu_i, E_j, nu_j, s.contact.friction);
 }
 inline Law::Params make_law(const tms::Scenario& s) {
   return make_law(s, s.material.youngs_modulus, s.material.poisson_ratio, s.material.youngs_modulus, s.material.poisson_ratio);

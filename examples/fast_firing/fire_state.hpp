@@ -63,6 +63,10 @@ struct RunState {
   std::vector<tms::PvdEntry> snapshots;
   std::vector<tms::Pore> pores;
   double numerical_diameter = 0;  // d_num of the green body, so that a resumed run has the same S_a and S_l
+  std::vector<double> wall_placement;  // with walls: where they were placed (fire_walls.hpp), for a resumed run
+
+  // A run with `count` walls: series.csv takes their columns.
+  void use_walls(std::size_t count) { series = series_table(count); }
 
   // The tables a run writes (defects.csv only with pores).
   std::vector<const Table*> tables() const {
@@ -82,6 +86,11 @@ struct RunState {
     b.put(std::uint64_t{pores.size()});
     for (const auto& p : pores) b.put(p.centre.x), b.put(p.centre.y), b.put(p.centre.z), b.put(p.radius);
     b.put(numerical_diameter);
+    if (!wall_placement.empty()) {  // a run with walls only, so that a run without writes what it always did
+      b.put(std::uint64_t{wall_placement.size()});
+      for (double v : wall_placement) b.put(v);
+      b.put(reference.initial_layers.bottom), b.put(reference.initial_layers.top);
+    }
     return b.bytes;
   }
 
@@ -98,6 +107,11 @@ struct RunState {
     pores.resize(b.get_u64());
     for (auto& p : pores) p.centre.x = b.get_double(), p.centre.y = b.get_double(), p.centre.z = b.get_double(), p.radius = b.get_double();
     numerical_diameter = b.get_double();
+    if (b.pos < b.bytes.size()) {
+      wall_placement.resize(b.get_u64());
+      for (double& v : wall_placement) v = b.get_double();
+      reference.initial_layers.bottom = b.get_double(), reference.initial_layers.top = b.get_double();
+    }
   }
 };
 

@@ -60,7 +60,7 @@ inline constexpr const char* motion =
 }  // namespace cause
 
 struct Column {
-  const char* name;
+  std::string name;
   const char* cause;  // the likely cause when this column is not finite (nullptr: integer column)
 };
 
@@ -82,10 +82,16 @@ class Table {
   // One row, formatted (doubles "%.10g", integers exactly) and checked: throws NonFiniteValue.
   template <class... V>
   std::string row(const V&... values) const {
-    if (sizeof...(V) != columns_.size()) throw std::logic_error(std::string(file_) + ": a row of the wrong width");
+    return row_with({}, values...);
+  }
+  // The same with more columns after them (a run's walls).
+  template <class... V>
+  std::string row_with(const std::vector<double>& more, const V&... values) const {
+    if (sizeof...(V) + more.size() != columns_.size()) throw std::logic_error(std::string(file_) + ": a row of the wrong width");
     std::string out;
     std::size_t k = 0;
     (append(out, columns_[k++], values), ...);
+    for (double v : more) append(out, columns_[k++], v);
     out.back() = '\n';
     return out;
   }
@@ -118,20 +124,41 @@ struct Observation {
   tms::RegimeCounts regimes;
   double kinetic = 0;
   tms::SampleDimensions dims;
+  // With walls: the end layers' diameters and radial shrinkage, then per wall force_z, load,
+  // pressure, travel and heat flow (series.csv's wall columns, in their order).
+  std::vector<double> walls;
 };
 
-inline Table series_table() {
+// The wall columns of series.csv (a run with walls): the bottom and top layers, then each wall's.
+inline std::vector<Column> wall_columns(std::size_t walls) {
   using namespace cause;
-  return Table("series.csv", {{"time_s", clock}, {"furnace_K", clock}, {"centre_K", heat}, {"surface_K", heat}, {"mean_K", heat},
+  std::vector<Column> c{{"bottom_diameter_m", size}, {"top_diameter_m", size}, {"bottom_radial_shrinkage", size},
+                        {"top_radial_shrinkage", size}};
+  const char* force = "a wall's force is not finite: the contacts with it went unstable (lower [time] time_step, or a punch's "
+                      "approach_speed: docs/walls.md)";
+  for (std::size_t w = 1; w <= walls; ++w) {
+    const std::string p = "wall" + std::to_string(w) + "_";
+    for (const char* q : {"force_z_N", "load_N", "pressure_Pa", "travel_m"}) c.push_back({p + q, force});
+    c.push_back({p + "heat_flow_W", heat});
+  }
+  return c;
+}
+
+inline Table series_table(std::size_t walls = 0) {
+  using namespace cause;
+  std::vector<Column> columns{{"time_s", clock}, {"furnace_K", clock}, {"centre_K", heat}, {"surface_K", heat}, {"mean_K", heat},
                               {"relative_density_bulk", size}, {"relative_density_local", size}, {"relative_density_neck", contacts},
                               {"densification_rate_per_s", size}, {"coordination", contacts}, {"neck_ratio", contacts},
                               {"radial_shrinkage", size}, {"axial_shrinkage", size}, {"contacts_elastic", nullptr},
                               {"contacts_sintering", nullptr}, {"contacts_repulsion", nullptr}, {"kinetic_energy_J", motion},
-                              {"diameter_m", size}, {"height_m", size}});
+                              {"diameter_m", size}, {"height_m", size}};
+  if (walls > 0)
+    for (Column& c : wall_columns(walls)) columns.push_back(std::move(c));
+  return Table("series.csv", std::move(columns));
 }
 
 inline std::string series_row(const Table& t, const Observation& o) {
-  return t.row(o.time, o.furnace, o.centre, o.surface, o.mean, o.density_bulk, o.density_local, o.density_neck, o.rate,
+  return t.row_with(o.walls, o.time, o.furnace, o.centre, o.surface, o.mean, o.density_bulk, o.density_local, o.density_neck, o.rate,
                o.coordination, o.neck_ratio, o.radial, o.axial, o.regimes.elastic, o.regimes.sintering,
                o.regimes.sintering_repulsion, o.kinetic, o.dims.diameter, o.dims.height);
 }
@@ -139,9 +166,14 @@ inline std::string series_row(const Table& t, const Observation& o) {
 // What a series row needs from the run besides the simulation.
 struct SeriesReference {
   tms::SampleDimensions initial;
+  tms::LayerDiameters initial_layers;  // with walls: the end layers' diameters at the start
   double initial_density = 0;  // rho_0: solid volume / V_0
   double last_density = 0, last_time = -1;
 };
+
+// The end layers of a run with walls: the centres within two particle diameters of the lowest and the
+// highest (the layers a substrate or a punch touches, and the next).
+inline double layer_thickness(double R0) { return 4.0 * R0; }
 
 // One series row, reduced on the simulation's backend (contact_sums.hpp, particle_sums.hpp): a row at a
 // million particles downloads neither the particles nor the contact list, only scalars.
@@ -169,6 +201,14 @@ Observation observe(const Sim& sim, const SeriesReference& ref, double time, dou
   o.radial = tms::radial_shrinkage(ref.initial, o.dims);
   o.axial = tms::axial_shrinkage(ref.initial, o.dims);
   o.regimes = cs.regimes;
+  if constexpr (Sim::has_walls) {
+    const tms::LayerDiameters L = tms::end_layer_diameters(sim, layer_thickness(R0));
+    const tms::LayerDiameters& L0 = ref.initial_layers;
+    o.walls = {L.bottom, L.top, L0.bottom > 0 ? tms::shrinkage(L0.bottom, L.bottom) : 0.0,
+               L0.top > 0 ? tms::shrinkage(L0.top, L.top) : 0.0};
+    for (const auto& r : sim.walls().reports())
+      for (double v : {r.force.z, r.load, r.pressure, r.travel, r.heat_flow}) o.walls.push_back(v);
+  }
   return o;
 }
 

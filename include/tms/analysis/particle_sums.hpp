@@ -118,6 +118,44 @@ SampleDimensions sample_dimensions(const Sim& sim, double slab_fraction = 0.1) {
   return d;
 }
 
+// The diameters of the sample's bottom and top layers (a part sintering on a substrate: the base
+// shrinks less): the mid-height diameter's definition above, 2 <rho_i + R_i> over the k farthest from
+// the axis (k = extreme_count of the layer's particles), over the particles whose centres lie within
+// `thickness` of the lowest and of the highest centre.
+struct LayerDiameters {
+  double bottom = 0, top = 0;  // [m]
+};
+// One layer's (centres with lo <= z <= hi), about the axis through (cx, cy).
+template <ObservedSimulation Sim>
+double layer_diameter(const Sim& sim, double cx, double cy, double lo, double hi) {
+  using B = typename Sim::backend_type;
+  const B& b = sim.backend();
+  const auto p = sim.arrays().view();
+  const std::size_t n = p.size;
+  const std::size_t count = static_cast<std::size_t>(
+      reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z >= lo && p.position[i].z <= hi ? 1.0 : 0.0; }));
+  typename B::template vector<double> v(n);
+  double* w = raw(v);
+  parallel_for(b, n, TMS_LAMBDA(std::size_t i) {
+    w[i] = p.position[i].z >= lo && p.position[i].z <= hi ? std::hypot(p.position[i].x - cx, p.position[i].y - cy) + p.radius[i]
+                                                           : -HUGE_VAL;
+  });
+  return 2.0 * detail::mean_of_largest(b, v, extreme_count(count));
+}
+template <ObservedSimulation Sim>
+LayerDiameters end_layer_diameters(const Sim& sim, double thickness) {
+  using B = typename Sim::backend_type;
+  const B& b = sim.backend();
+  const auto p = sim.arrays().view();
+  const std::size_t n = p.size;
+  if (n == 0) throw std::invalid_argument("end_layer_diameters: no particles");
+  const double cx = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].x; }) / static_cast<double>(n);
+  const double cy = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].y; }) / static_cast<double>(n);
+  const double zlo = reduce_min(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
+  const double zhi = reduce_max(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
+  return {layer_diameter(sim, cx, cy, zlo, zlo + thickness), layer_diameter(sim, cx, cy, zhi - thickness, zhi)};
+}
+
 // The volume of the particles' parts inside the probe sphere (centre, radius), lenses counted twice [m^3].
 template <ObservedSimulation Sim>
 double probe_sphere_volume(const Sim& sim, const Vec3& centre, double radius) {
