@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Plots of a tms-fire run (the paper's figures 3-10 for this run) as PNG files in the run's folder.
 
-    python3 scripts/plot_fire.py OUTPUT_DIR
+    python3 scripts/plot_fire.py OUTPUT_DIR [--beside OTHER_DIR]
 
 Reads series.csv, profiles.csv, neck_histogram.csv, section.csv (and defects.csv if present), written by
 tms-fire; needs matplotlib (Debian: python3-matplotlib). Writes:
@@ -14,6 +14,9 @@ tms-fire; needs matplotlib (Debian: python3-matplotlib). Writes:
   fig8_section_temperature.png, fig8_section_density.png   half-section two particle layers thick
   necks.png                   neck-size histograms
   fig10_defects.png           void fraction of each pore over time (with defects)
+  fig11_layers.png            with walls: radial shrinkage of the bottom and top layers, and the axial
+  fig12_walls.png             with walls: each wall's load, and a punch's pressure and travel
+  fig7_density_beside.png     with --beside OTHER_DIR: bulk relative density of both runs over time
 """
 import csv
 import os
@@ -36,10 +39,11 @@ def groups(table, key="time_s"):
 
 
 def main():
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 4) or (len(sys.argv) == 4 and sys.argv[2] != "--beside"):
         print(__doc__)
         return 2
     d = sys.argv[1]
+    other = sys.argv[3] if len(sys.argv) == 4 else None
     try:
         import matplotlib
         matplotlib.use("Agg")
@@ -147,6 +151,43 @@ def main():
             ax.set(xlabel="time [s]", ylabel="void fraction in the original pore", title="Fig. 10: pores")
             ax.legend(fontsize=7)
             save(fig, "fig10_defects.png")
+
+    if "bottom_diameter_m" in s:  # a run with walls
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(t, [100 * v for v in s["bottom_radial_shrinkage"]], label="bottom layer (radial)")
+        ax.plot(t, [100 * v for v in s["top_radial_shrinkage"]], label="top layer (radial)")
+        ax.plot(t, [100 * v for v in s["radial_shrinkage"]], "--", label="mid-height (radial)")
+        ax.plot(t, [100 * v for v in s["axial_shrinkage"]], ":", label="axial")
+        ax.set(xlabel="time [s]", ylabel="shrinkage [%]", title="Shrinkage of the end layers")
+        ax.legend(fontsize=8)
+        save(fig, "fig11_layers.png")
+        walls = sorted({int(k[4:k.index("_")]) for k in s if k.startswith("wall") and k.endswith("_load_N")})
+        punches = [w for w in walls if any(v != 0 for v in s[f"wall{w}_travel_m"])]
+        fig, axs = plt.subplots(1, 2 if punches else 1, figsize=(10 if punches else 6, 4), squeeze=False)
+        for w in walls:
+            axs[0][0].plot(t, s[f"wall{w}_load_N"], label=f"wall {w}")
+        axs[0][0].set(xlabel="time [s]", ylabel="load [N]", title="Walls: compressive load")
+        axs[0][0].legend(fontsize=8)
+        if punches:
+            ax2 = axs[0][1]
+            for w in punches:
+                ax2.plot(t, [v * 1e-6 for v in s[f"wall{w}_pressure_Pa"]], label=f"wall {w} pressure [MPa]")
+            ax3 = ax2.twinx()
+            for w in punches:
+                ax3.plot(t, [v * 1e9 for v in s[f"wall{w}_travel_m"]], "--", color="gray", label=f"wall {w} travel [nm]")
+            ax2.set(xlabel="time [s]", ylabel="pressure [MPa]", title="Punch")
+            ax3.set(ylabel="travel [nm]")
+            ax2.legend(fontsize=8, loc="lower right")
+        save(fig, "fig12_walls.png")
+
+    if other:
+        o = read(os.path.join(other, "series.csv"))
+        fig, ax = plt.subplots(figsize=(6, 4))
+        ax.plot(t, s["relative_density_bulk"], label=os.path.basename(os.path.normpath(d)))
+        ax.plot(o["time_s"], o["relative_density_bulk"], "--", label=os.path.basename(os.path.normpath(other)))
+        ax.set(xlabel="time [s]", ylabel="relative density (bulk)", title="Density against time")
+        ax.legend(fontsize=8)
+        save(fig, "fig7_density_beside.png")
 
     print("plot_fire.py: wrote " + ", ".join(made) + " in " + d)
     return 0
