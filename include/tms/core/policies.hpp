@@ -9,6 +9,7 @@
 //   particle storage   tms::ParticleStorage      default tms::SoA<>
 //   materials          tms::MaterialsPolicy      default tms::SingleMaterial
 //   heat integration   tms::HeatIntegration      default tms::HeatInPairPass (tms::HeatSubsteps: its own clock)
+//   walls              tms::WallsPolicy          default tms::NoWalls (tms/walls/walls.hpp)
 //
 // so tms::Simulation<tms::OpenMP, tms::TmsContact<>, Heat, tms::FusedSchedule> names the law, the heat
 // model and the schedule and takes the rest. A type that is none of these, or two of one kind, is
@@ -27,12 +28,13 @@
 #include "tms/schedule/schedule.hpp"
 #include "tms/thermal/heat_integration.hpp"
 #include "tms/thermal/heat_model.hpp"
+#include "tms/walls/walls.hpp"
 
 namespace tms {
 
 namespace detail {
 
-enum class PolicyKind { law, heat, integrator, search, schedule, storage, materials, heat_integration };
+enum class PolicyKind { law, heat, integrator, search, schedule, storage, materials, heat_integration, walls };
 
 template <class B, class P, PolicyKind K>
 constexpr bool is_kind() {
@@ -43,7 +45,8 @@ constexpr bool is_kind() {
   else if constexpr (K == PolicyKind::schedule) return StepSchedule<P>;
   else if constexpr (K == PolicyKind::storage) return ParticleStorage<P>;
   else if constexpr (K == PolicyKind::materials) return MaterialsPolicy<P>;
-  else return HeatIntegration<P>;
+  else if constexpr (K == PolicyKind::heat_integration) return HeatIntegration<P>;
+  else return WallsPolicy<P>;
 }
 
 template <class B, class P>
@@ -51,7 +54,8 @@ constexpr int kinds_of() {
   return int(is_kind<B, P, PolicyKind::law>()) + int(is_kind<B, P, PolicyKind::heat>()) +
          int(is_kind<B, P, PolicyKind::integrator>()) + int(is_kind<B, P, PolicyKind::search>()) +
          int(is_kind<B, P, PolicyKind::schedule>()) + int(is_kind<B, P, PolicyKind::storage>()) +
-         int(is_kind<B, P, PolicyKind::materials>()) + int(is_kind<B, P, PolicyKind::heat_integration>());
+         int(is_kind<B, P, PolicyKind::materials>()) + int(is_kind<B, P, PolicyKind::heat_integration>()) +
+         int(is_kind<B, P, PolicyKind::walls>());
 }
 
 // The first of Ps of kind K, or Default.
@@ -76,8 +80,8 @@ template <class B, class... Ps>
 struct SimulationPolicies {
   static_assert(((detail::kinds_of<B, Ps>() >= 1) && ...),
                 "tms::Simulation: a policy is none of a contact law, a heat model, an integrator, a neighbour "
-                "search, a step schedule, a particle storage, a materials policy or a heat integration (check its members against the "
-                "concepts of tms/concepts.hpp and beside each policy)");
+                "search, a step schedule, a particle storage, a materials policy, a heat integration or a walls "
+                "policy (check its members against the concepts of tms/concepts.hpp and beside each policy)");
   static_assert(((detail::kinds_of<B, Ps>() <= 1) && ...),
                 "tms::Simulation: a policy satisfies the concepts of two kinds of policy, so its role is ambiguous");
   static_assert(detail::count_kind<B, detail::PolicyKind::law, Ps...>() <= 1 &&
@@ -87,9 +91,10 @@ struct SimulationPolicies {
                     detail::count_kind<B, detail::PolicyKind::schedule, Ps...>() <= 1 &&
                     detail::count_kind<B, detail::PolicyKind::storage, Ps...>() <= 1 &&
                     detail::count_kind<B, detail::PolicyKind::materials, Ps...>() <= 1 &&
-                    detail::count_kind<B, detail::PolicyKind::heat_integration, Ps...>() <= 1,
+                    detail::count_kind<B, detail::PolicyKind::heat_integration, Ps...>() <= 1 &&
+                    detail::count_kind<B, detail::PolicyKind::walls, Ps...>() <= 1,
                 "tms::Simulation: two policies of the same kind (two contact laws, two heat models, ...); compose "
-                "them into one (tms::TmsContact<...>, tms::Heat<...>)");
+                "them into one (tms::TmsContact<...>, tms::Heat<...>, tms::Walls<...>)");
 
   using law = typename detail::pick<B, detail::PolicyKind::law, NoForce, Ps...>::type;
   using heat = typename detail::pick<B, detail::PolicyKind::heat, NoHeat, Ps...>::type;
@@ -99,6 +104,7 @@ struct SimulationPolicies {
   using storage = typename detail::pick<B, detail::PolicyKind::storage, SoA<>, Ps...>::type;
   using materials = typename detail::pick<B, detail::PolicyKind::materials, SingleMaterial, Ps...>::type;
   using heat_integration = typename detail::pick<B, detail::PolicyKind::heat_integration, HeatInPairPass, Ps...>::type;
+  using walls = typename detail::pick<B, detail::PolicyKind::walls, NoWalls, Ps...>::type;
 };
 
 }  // namespace tms

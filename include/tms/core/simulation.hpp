@@ -1,6 +1,6 @@
 // tms/core/simulation.hpp: Simulation<Backend, Policies...>, which keeps a run's state and runs its
 // steps: any composition of a contact law, a heat model, an integrator, a neighbour search, a step
-// schedule, a particle storage and a materials policy, named in any order (tms/core/policies.hpp).
+// schedule, a particle storage, a materials policy and walls, named in any order (tms/core/policies.hpp).
 // HOOMD-blue's PotentialPair<Evaluator> is the model.
 //
 // One step, all on the backend:
@@ -9,7 +9,9 @@
 //   2. the schedule (tms/schedule/) runs the pairs' and the particles' physics (tms/core/step_physics.hpp):
 //      geometry, contact law and pair heat per pair; sums in a fixed order (no atomics: bit-identical
 //      runs), surface heat and integration per particle;
-//   3. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
+//   3. with heat on its own clock (tms::HeatSubsteps), the temperatures' sub-steps (tms/core/heat_substeps.hpp);
+//   4. with walls (tms/walls/), the walls' reports and the moving walls' advance (tms/walls/wall_system.hpp);
+//   5. every guard_interval steps, the guard (tms/core/guard.hpp) and the heat step limit
 //      (tms/core/heat_stability.hpp).
 #pragma once
 
@@ -40,6 +42,7 @@
 #include "tms/core/step_physics.hpp"
 #include "tms/schedule/fused.hpp"
 #include "tms/schedule/gather.hpp"
+#include "tms/walls/wall_system.hpp"
 
 namespace tms {
 
@@ -79,7 +82,9 @@ class Simulation {
   using storage_type = typename policies::storage;
   using materials_type = typename policies::materials;
   using heat_integration_type = typename policies::heat_integration;
-  using physics_type = StepPhysics<law_type, heat_type, integrator_type, materials_type, heat_integration_type>;
+  using walls_type = typename policies::walls;
+  using physics_type =
+      StepPhysics<law_type, heat_type, integrator_type, materials_type, heat_integration_type, walls_type>;
   using state_type = typename law_type::State;
   using list_type = typename search_type::template list<B>;
   using arrays_type = ParticleArrays<B, storage_type>;
@@ -88,6 +93,9 @@ class Simulation {
   using constants_type = typename physics_type::Constants;
   static constexpr int materials = materials_type::count;
   using law_table_type = PairTable<typename law_type::Params, materials>;
+  using wall_system_type = WallSystem<B, physics_type, storage_type>;
+  using wall_set_type = typename walls_type::set_type;  // tms::WallSet<...>: the walls a run starts with
+  static constexpr bool has_walls = walls_type::enabled;
   template <class T>
   using vec = typename B::template vector<T>;
   static constexpr bool implicit = physics_type::implicit;
@@ -99,17 +107,20 @@ class Simulation {
                 "provide conductance(Params, ContactGeometry), with heat_into_i = conductance x (T_j - T_i)");
 
   // law: the law's parameters, one for every pair of materials or a table of them (tms/core/materials.hpp).
+  // walls: with a Walls policy, the walls at the start (tms/walls/walls.hpp).
   Simulation(B backend, const ParticleSet& particles, law_table_type law, typename heat_type::Params heat = {},
-             SimulationConfig config = {})
-      : Simulation(backend, particles, std::move(law), heat, std::move(config), false) {}
+             SimulationConfig config = {}, const wall_set_type& walls = {})
+      : Simulation(backend, particles, std::move(law), heat, std::move(config), walls, false) {}
 
-  // Resumes from a checkpoint taken with checkpoint() (same policies and parameters).
+  // Resumes from a checkpoint taken with checkpoint() (same policies and parameters, the same walls
+  // as the run started with).
   Simulation(B backend, const Checkpoint<state_type>& cp, law_table_type law, typename heat_type::Params heat = {},
-             SimulationConfig config = {})
-      : Simulation(backend, cp.particles, std::move(law), heat, std::move(config), /*restoring=*/true) {
+             SimulationConfig config = {}, const wall_set_type& walls = {})
+      : Simulation(backend, cp.particles, std::move(law), heat, std::move(config), walls, /*restoring=*/true) {
     time_ = cp.time;
     steps_ = cp.steps;
     restore_contacts(cp.contacts);
+    if constexpr (has_walls) walls_.restore(cp.wall_contacts, cp.walls, constants_);
   }
 
   Checkpoint<state_type> checkpoint() const {
@@ -119,6 +130,10 @@ class Simulation {
     cp.steps = steps_;
     for (const auto& c : contacts())
       if (c.active) cp.contacts.push_back(c);
+    if constexpr (has_walls) {
+      cp.wall_contacts = walls_.contact_records();
+      cp.walls = walls_.motion_records();
+    }
     return cp;
   }
 
@@ -135,11 +150,16 @@ class Simulation {
     if constexpr (integrator_type::moves_particles)
       if (list_.needs_rebuild(backend_, raw(particles_.position), particles_.size())) rebuild(false);
     watch.lap(profile_.list);
+    if constexpr (has_walls) walls_.before_step(constants_);
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
     watch.lap(profile_.pass);
     if constexpr (heat_substepped)
       substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
     watch.lap(profile_.heat);
+    if constexpr (has_walls) {  // the walls' reports (their heat flow: the sub-steps' mean) and motion
+      walls_.after_step(particles_.view(), constants_, config_.time_step);
+      watch.lap(profile_.pass);
+    }
     profile_.samples += sampled;
     time_ += config_.time_step;
     ++steps_;
@@ -186,6 +206,9 @@ class Simulation {
   static TMS_HD TMS_INLINE bool contact_live(unsigned char flag) { return physics_type::is_live(flag); }
   std::size_t neighbor_builds() const { return list_.build_count(); }
   engine_type& engine() { return engine_; }
+  // The walls (tms/walls/wall_system.hpp): their reports, where they are, their velocity or pressure.
+  wall_system_type& walls() { return walls_; }
+  const wall_system_type& walls() const { return walls_; }
   // Heat on its own clock: the sub-steps taken (the last step's, the most, the mean) and the last limit.
   const HeatSubstepStats& heat_substeps() const { return substepper_.stats(); }
   // The sampled steps' parts (config.profile_interval).
@@ -194,7 +217,7 @@ class Simulation {
   // buffers (not counting a backend's temporary allocations during a rebuild's sort).
   std::size_t memory_bytes() const {
     return particles_.memory_bytes() + list_.memory_bytes() + contacts_.memory_bytes() + engine_.memory_bytes() +
-           substepper_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
+           walls_.memory_bytes() + substepper_.memory_bytes() + allocated_bytes(pair_conductance_, law_device_);
   }
 
   std::vector<ContactRecord<state_type>> contacts() const {
@@ -228,7 +251,7 @@ class Simulation {
 
  private:
   Simulation(B backend, const ParticleSet& particles, law_table_type law, typename heat_type::Params heat,
-             SimulationConfig config, bool restoring)
+             SimulationConfig config, const wall_set_type& walls, bool restoring)
       : backend_(backend), law_(std::move(law)), config_(std::move(config)) {
     double rmax = 0;
     for (double r : particles.radius) rmax = r > rmax ? r : rmax;
@@ -239,6 +262,12 @@ class Simulation {
     if (config_.skin <= 0.0) config_.skin = 0.25 * rmax;
     set_constants(heat);
     refresh_properties();
+    if constexpr (has_walls) {
+      walls_.assign(backend_, walls, particles_.size(), materials);
+      walls_.start(particles_.view(), constants_, !restoring);
+    } else {
+      (void)walls;
+    }
     if constexpr (heat_substepped) substepper_.resize(particles_.size());
     rebuild(!restoring);
     if constexpr (heat_checked)
@@ -369,6 +398,7 @@ class Simulation {
   list_type list_;
   contacts_type contacts_;
   engine_type engine_;
+  wall_system_type walls_;
   HeatSubstepper<physics_type, B, storage_type> substepper_;
   StepProfile profile_;
   vec<double> pair_conductance_;               // max_stable_heat_step's G_ij

@@ -23,6 +23,7 @@
 #include "tms/core/vec3.hpp"
 #include "tms/thermal/heat_integration.hpp"
 #include "tms/thermal/heat_model.hpp"
+#include "tms/walls/wall_contact.hpp"
 
 namespace tms {
 
@@ -43,13 +44,14 @@ struct PairActionCommon<true> : PairActionCommon<false> {
 }  // namespace detail
 
 template <class Law, class Heat, class Integ = Leapfrog, class Materials = SingleMaterial,
-          class HeatIntegrator = HeatInPairPass>
+          class HeatIntegrator = HeatInPairPass, class Walls = NoWalls>
 struct StepPhysics {
   using law_type = Law;
   using heat_type = Heat;
   using integrator_type = Integ;
   using materials_type = Materials;
   using heat_integration_type = HeatIntegrator;
+  using walls_type = Walls;  // tms/walls/: NoWalls compiles none of it
   using state_type = typename Law::State;
   using law_params = typename Law::Params;
   using force_type = contact_force_t<Law>;
@@ -64,6 +66,7 @@ struct StepPhysics {
   static constexpr bool reads_material = materials > 1 || Heat::per_material;
   // The explicit heat update has a stability limit wherever some mechanism exchanges heat.
   static constexpr bool heat_checked = Heat::enabled && (Heat::has_pair_mechanisms || Heat::has_particle_mechanisms);
+  static constexpr bool has_walls = Walls::enabled;
   // The temperatures are updated in the step's pass (HeatInPairPass), or afterwards on their own clock
   // (HeatSubsteps): then the pass stores each pair's conductance G_ij, in the action's `heat`, instead.
   static constexpr bool heat_in_pass = HeatIntegrator::in_pair_pass;
@@ -71,8 +74,9 @@ struct StepPhysics {
   static constexpr bool stores_conductance = Heat::enabled && !heat_in_pass && Heat::has_pair_mechanisms;
   using pair_parameters = PairParameters<law_params, materials>;
 
-  // What every kernel of one step reads besides the particles, the list and the contact states.
-  struct Constants {
+  // What every kernel of one step reads besides the particles, the list and the contact states (and,
+  // with walls, the walls and their contacts' slots: the base's member `walls`, tms/walls/wall_contact.hpp).
+  struct Constants : WallConstantsBase<Walls, state_type, implicit> {
     pair_parameters law;                 // the law's parameters (per pair of materials)
     typename Heat::Params heat;
     double dt = 0;                       // [s]
@@ -306,6 +310,14 @@ struct StepPhysics {
   }
 
   // ---- per particle ---------------------------------------------------------------------------
+  // The particle's contacts with the walls (tms/walls/wall_contact.hpp), added to its sums: every
+  // schedule calls this between the pair sums and finish_particle. Nothing without walls.
+  template <class View>
+  static TMS_HD TMS_INLINE void add_walls(const Constants& c, const View& p, int i, ParticleSums& sum) {
+    if constexpr (has_walls) WallContacts<StepPhysics>::add(c, p, i, sum);
+    else (void)c, (void)p, (void)i, (void)sum;
+  }
+
   // Surface heat, eq. 11, and the integrator for particle i: writes force, torque and heat flow in
   // place and returns the new position, velocity, spin, temperature and conductivity.
   template <class View>
@@ -349,9 +361,31 @@ struct StepPhysics {
     make_geometry(p, i, j, c.dt, geo);
     return geo.overlap > -heat_range_of(c) ? Heat::pair_conductance(c.heat, geo) : 0.0;
   }
+  // surface_conductance counts the isothermal walls' at the current positions; environment_conductance
+  // is the surface mechanisms' alone.
   template <class View>
   static TMS_HD TMS_INLINE double surface_conductance(const Constants& c, const View& p, int i) {
+    const double g = environment_conductance(c, p, i);
+    if constexpr (has_walls) return g + WallContacts<StepPhysics>::conductance(c, p, i);  // to isothermal walls
+    else return g;
+  }
+  template <class View>
+  static TMS_HD TMS_INLINE double environment_conductance(const Constants& c, const View& p, int i) {
     return Heat::particle_conductance(c.heat, SurfaceContext{p.radius[i], p.temperature[i], c.environment_temperature, p.flags[i]});
+  }
+
+  // ---- heat on its own clock (tms/core/heat_substeps.hpp) ---------------------------------------
+  // The isothermal walls' conductance to particle i that the step's pass stored [W/K] (0 without walls).
+  static TMS_HD TMS_INLINE double stored_wall_conductance(const Constants& c, int i) {
+    if constexpr (has_walls && stores_conductance) return WallContacts<StepPhysics>::stored_conductance(c, i);
+    else return (void)c, (void)i, 0.0;
+  }
+  // Adds the isothermal walls' heat into particle i at its sub-step temperature T to q, after its pairs
+  // (the explicit update's order); n sub-steps in the step, `first` the first of them. Nothing without walls.
+  static TMS_HD TMS_INLINE void add_wall_substep_heat(const Constants& c, int i, double T, double n, bool first,
+                                                      double& q) {
+    if constexpr (has_walls && stores_conductance) WallContacts<StepPhysics>::add_substep_heat(c, i, T, n, first, q);
+    else (void)c, (void)i, (void)T, (void)n, (void)first, (void)q;
   }
   template <class View>
   static TMS_HD TMS_INLINE double heat_capacity(const Constants& c, const View& p, int i) {
