@@ -17,6 +17,7 @@
 
 #include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
+#include <tms/analysis/musen_density.hpp>
 #include <tms/analysis/necks.hpp>
 #include <tms/analysis/particle_sums.hpp>
 #include <tms/analysis/profiles.hpp>
@@ -120,6 +121,7 @@ class Table {
 struct Observation {
   double time = 0, furnace = 0, centre = 0, surface = 0, mean = 0;
   double density_bulk = 0, density_local = 0, density_neck = 0, rate = 0;
+  double density_musen = 0;  // MUSEN's definition, in the probe of density_local (docs/density.md)
   double coordination = 0, neck_ratio = 0, radial = 0, axial = 0;
   tms::RegimeCounts regimes;
   double kinetic = 0;
@@ -151,7 +153,7 @@ inline Table series_table(std::size_t walls = 0) {
                               {"densification_rate_per_s", size}, {"coordination", contacts}, {"neck_ratio", contacts},
                               {"radial_shrinkage", size}, {"axial_shrinkage", size}, {"contacts_elastic", nullptr},
                               {"contacts_sintering", nullptr}, {"contacts_repulsion", nullptr}, {"kinetic_energy_J", motion},
-                              {"diameter_m", size}, {"height_m", size}};
+                              {"diameter_m", size}, {"height_m", size}, {"relative_density_musen", size}};
   if (walls > 0)
     for (Column& c : wall_columns(walls)) columns.push_back(std::move(c));
   return Table("series.csv", std::move(columns));
@@ -160,7 +162,7 @@ inline Table series_table(std::size_t walls = 0) {
 inline std::string series_row(const Table& t, const Observation& o) {
   return t.row_with(o.walls, o.time, o.furnace, o.centre, o.surface, o.mean, o.density_bulk, o.density_local, o.density_neck, o.rate,
                o.coordination, o.neck_ratio, o.radial, o.axial, o.regimes.elastic, o.regimes.sintering,
-               o.regimes.sintering_repulsion, o.kinetic, o.dims.diameter, o.dims.height);
+               o.regimes.sintering_repulsion, o.kinetic, o.dims.diameter, o.dims.height, o.density_musen);
 }
 
 // What a series row needs from the run besides the simulation.
@@ -197,6 +199,7 @@ Observation observe(const Sim& sim, const SeriesReference& ref, double time, dou
   o.density_bulk = tms::bulk_relative_density(ref.initial_density, ref.initial.volume, o.dims.volume);
   o.density_neck = tms::neck_relative_density(ref.initial_density, ns.mean_neck_ratio_squared);
   o.density_local = tms::local_solid_fraction(sim, o.dims.centre, 0.25 * o.dims.diameter);
+  o.density_musen = tms::musen_solid_fraction(sim, o.dims.centre, 0.25 * o.dims.diameter);
   o.rate = ref.last_time >= 0 && time > ref.last_time ? (o.density_bulk - ref.last_density) / (time - ref.last_time) : 0.0;
   o.radial = tms::radial_shrinkage(ref.initial, o.dims);
   o.axial = tms::axial_shrinkage(ref.initial, o.dims);
