@@ -210,7 +210,7 @@ Observation observe(const Sim& sim, const SeriesReference& ref, double time, dou
     o.walls = {L.bottom, L.top, L0.bottom > 0 ? tms::shrinkage(L0.bottom, L.bottom) : 0.0,
                L0.top > 0 ? tms::shrinkage(L0.top, L.top) : 0.0};
     for (const auto& r : sim.walls().reports())
-      for (double v : {r.force.z, r.load, r.pressure, r.travel, r.heat_flow}) o.walls.push_back(v);
+      o.walls.insert(o.walls.end(), {r.force.z, r.load, r.pressure, r.travel, r.heat_flow});
   }
   return o;
 }
