@@ -67,6 +67,7 @@
 #include "tms/analysis/density.hpp"
 #include "tms/analysis/fabric.hpp"
 #include "tms/analysis/necks.hpp"
+#include "tms/analysis/musen_density.hpp"
 #include "tms/analysis/particle_sums.hpp"
 #include "tms/analysis/profiles.hpp"
 #include "tms/analysis/shrinkage.hpp"
