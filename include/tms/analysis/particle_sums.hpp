@@ -81,6 +81,21 @@ double mean_of_largest(const B& b, const typename B::template vector<double>& v,
   return tms::detail::mean_of_largest(std::move(host), k);
 }
 
+// The sample's axis and extent: the mean x and y of the centres, the lowest and highest centre z.
+struct AxialFrame {
+  double cx, cy, zlo, zhi;
+};
+template <ObservedSimulation Sim>
+AxialFrame axial_frame(const Sim& sim) {
+  const auto& b = sim.backend();
+  const auto p = sim.arrays().view();
+  const std::size_t n = p.size;
+  return {reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].x; }) / static_cast<double>(n),
+          reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].y; }) / static_cast<double>(n),
+          reduce_min(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; }),
+          reduce_max(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; })};
+}
+
 }  // namespace detail
 
 // The sample's size (the definition of sample_dimensions(const ParticleSet&) in shrinkage.hpp), on the
@@ -92,10 +107,8 @@ SampleDimensions sample_dimensions(const Sim& sim, double slab_fraction = 0.1) {
   const auto p = sim.arrays().view();
   const std::size_t n = p.size;
   if (n == 0) throw std::invalid_argument("sample_dimensions: no particles");
-  const double cx = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].x; }) / static_cast<double>(n);
-  const double cy = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].y; }) / static_cast<double>(n);
-  const double zlo = reduce_min(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
-  const double zhi = reduce_max(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
+  const detail::AxialFrame frame = detail::axial_frame(sim);
+  const double cx = frame.cx, cy = frame.cy, zlo = frame.zlo, zhi = frame.zhi;
   const std::size_t k = extreme_count(n);
   typename B::template vector<double> v(n);
   double* w = raw(v);
@@ -144,16 +157,9 @@ double layer_diameter(const Sim& sim, double cx, double cy, double lo, double hi
 }
 template <ObservedSimulation Sim>
 LayerDiameters end_layer_diameters(const Sim& sim, double thickness) {
-  using B = typename Sim::backend_type;
-  const B& b = sim.backend();
-  const auto p = sim.arrays().view();
-  const std::size_t n = p.size;
-  if (n == 0) throw std::invalid_argument("end_layer_diameters: no particles");
-  const double cx = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].x; }) / static_cast<double>(n);
-  const double cy = reduce_sum(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].y; }) / static_cast<double>(n);
-  const double zlo = reduce_min(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
-  const double zhi = reduce_max(b, n, TMS_LAMBDA(std::size_t i) { return p.position[i].z; });
-  return {layer_diameter(sim, cx, cy, zlo, zlo + thickness), layer_diameter(sim, cx, cy, zhi - thickness, zhi)};
+  if (sim.size() == 0) throw std::invalid_argument("end_layer_diameters: no particles");
+  const detail::AxialFrame f = detail::axial_frame(sim);
+  return {layer_diameter(sim, f.cx, f.cy, f.zlo, f.zlo + thickness), layer_diameter(sim, f.cx, f.cy, f.zhi - thickness, f.zhi)};
 }
 
 // The volume of the particles' parts inside the probe sphere (centre, radius), lenses counted twice [m^3].
