@@ -8,7 +8,10 @@
 // with n = ceil(dt / (safety x min_i C_i / sum_j G_ij)) (the surface's linearised conductance counted in
 // the sum), so every sub-step is stable; isothermal walls (tms/walls/) enter like pairs whose partner's
 // temperature is fixed: their conductances G_w, stored by the pass, add G_w (T_w - T_i) to Q_i after the
-// pairs and count in the sum; after the last, kappa(T) is refreshed. Each contact's exchange
+// pairs and count in the sum; after the last, kappa(T) is refreshed. The first sub-step is taken as one
+// of the whole dt in the same pass that finds each particle's limit, into second buffers: where one
+// sub-step is stable (most steps: tms-fire's default scenario takes one in every step) that pass is the
+// whole heat step, and only where n > 1 are its results dropped and the n sub-steps taken. Each contact's exchange
 // enters its two particles with opposite signs (the same products, negated), so conduction conserves heat
 // to rounding; the pairs are summed in the fixed order of the explicit update, which n = 1 reproduces bit
 // for bit. The pair mechanisms must be linear in T_j - T_i at fixed conductance (conduction is).
@@ -46,32 +49,31 @@ class HeatSubstepper {
   template <class T>
   using vec = typename B::template vector<T>;
 
-  void resize(std::size_t particles) { temperature_next_.resize(particles); }
-  std::size_t memory_bytes() const { return allocated_bytes(temperature_next_); }
+  void resize(std::size_t particles) {
+    temperature_next_.resize(particles);
+    conductivity_next_.resize(particles);
+    particle_limit_.resize(particles);
+  }
+  std::size_t memory_bytes() const { return allocated_bytes(temperature_next_, conductivity_next_, particle_limit_); }
   const HeatSubstepStats& stats() const { return stats_; }
 
   // The stable heat step over the stored conductances [s] (infinite where nothing exchanges heat).
   double limit(const B& backend, const Arrays& particles, const PairListView& l, const double* G, const Constants& c) const {
     const auto p = particles.view();
     return reduce_min(backend, p.size, TMS_LAMBDA(std::size_t ii) {
-      (void)G;  // nvcc: capture before use inside if constexpr
-      (void)l;
       const int i = static_cast<int>(ii);
-      double sum = Physics::environment_conductance(c, p, i) + Physics::stored_wall_conductance(c, i);
-      if constexpr (Heat::has_pair_mechanisms) {
-        for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
-        for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
-      }
-      const double C = Physics::heat_capacity(c, p, i);
-      return sum > 0 ? C / sum : HUGE_VAL;
+      return own_limit(Physics::heat_capacity(c, p, i), conductance_sum(c, p, l, G, i));
     });
   }
 
   // One step's heat: the sub-step count, then the sub-steps. Throws InstabilityError where the limit is
-  // not positive, or where the step needs more than the policy's largest count of sub-steps.
+  // not positive, or where the step needs more than the policy's largest count of sub-steps. Where the
+  // last step took one sub-step, this one is first taken whole in the pass that finds the limit (kept
+  // where one is enough); otherwise the limit comes from its own lighter pass. Either way the same bits.
   std::size_t run(const B& backend, Arrays& particles, const PairListView& l, const double* G, const Constants& c,
                   std::size_t step, double time) {
-    const double stable = limit(backend, particles, l, G, c);
+    const bool tried_whole = stats_.last <= 1;
+    const double stable = tried_whole ? whole_step_and_limit(backend, particles, l, G, c) : limit(backend, particles, l, G, c);
     stats_.last_limit = stable;
     if (!(stable > 0)) {
       std::ostringstream s;
@@ -93,13 +95,40 @@ class HeatSubstepper {
       throw HeatStepError(s.str(), step, time, dt, stable);
     }
     const std::size_t n = wanted < 1.0 ? 1 : static_cast<std::size_t>(wanted);
-    const double h = dt / static_cast<double>(n);
-    for (std::size_t s = 0; s < n; ++s) substep(backend, particles, l, G, c, h, s == 0, s + 1 == n, static_cast<double>(n));
+    if (n == 1 && tried_whole) {  // the whole step is taken (the same bits as substep(dt, true, true, 1))
+      particles.temperature.swap(temperature_next_);
+      particles.conductivity.swap(conductivity_next_);
+    } else {  // a whole step tried is dropped (heat_flow and the walls' heat are rewritten by the first sub-step)
+      const double h = dt / static_cast<double>(n);
+      for (std::size_t s = 0; s < n; ++s) substep(backend, particles, l, G, c, h, s == 0, s + 1 == n, static_cast<double>(n));
+    }
     stats_.last = n;
     stats_.most = n > stats_.most ? n : stats_.most;
     ++stats_.steps;
     stats_.substeps += n;
     return n;
+  }
+
+  // One explicit step of the whole dt into the second buffers (temperature, kappa; heat_flow and the walls'
+  // heat directly, as one sub-step's first and last), with each particle's own limit; returns their minimum.
+  double whole_step_and_limit(const B& backend, Arrays& particles, const PairListView& l, const double* G,
+                              const Constants& c) {
+    const typename Arrays::view_type p = particles.view();
+    auto* T_next = raw(temperature_next_);
+    auto* kappa_next = raw(conductivity_next_);
+    double* limits = raw(particle_limit_);
+    parallel_for(backend, p.size, TMS_LAMBDA(std::size_t ii) {
+      const int i = static_cast<int>(ii);
+      const double T = p.temperature[i];
+      const double q = heat_in(c, p, l, G, i, T, 1.0, true);
+      const double C = Physics::heat_capacity(c, p, i);  // the product substep() forms
+      limits[i] = own_limit(C, conductance_sum(c, p, l, G, i));
+      const double T_new = T + c.dt * q / C;  // eq. 11
+      T_next[i] = T_new;
+      p.heat_flow[i] = q;
+      kappa_next[i] = Heat::conductivity(c.heat, Physics::material_of(p, i), T_new);
+    });
+    return reduce_min(backend, p.size, TMS_LAMBDA(std::size_t i) { return limits[i]; });
   }
 
   // One sub-step of h from the temperatures in `particles` into the second buffer, swapped in. `first`:
@@ -110,23 +139,9 @@ class HeatSubstepper {
     const typename Arrays::view_type p = particles.view();
     auto* T_next = raw(temperature_next_);
     parallel_for(backend, p.size, TMS_LAMBDA(std::size_t ii) {
-      (void)G;  // nvcc: capture before use inside if constexpr
-      (void)l;
-      (void)c;
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
-      double q = 0.0;
-      if constexpr (Heat::has_pair_mechanisms) {
-        // the explicit update's sums: i is `first` (heat in), then `second` (the pair's heat out of first)
-        for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) q += G[k] * (p.temperature[l.second[k]] - T);
-        for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {
-          const int k = l.reverse_pairs[r];
-          q -= G[k] * (T - p.temperature[l.first[k]]);
-        }
-      }
-      Physics::add_wall_substep_heat(c, i, T, n, first, q);  // isothermal walls (nothing without)
-      if constexpr (Heat::has_particle_mechanisms)
-        q += Heat::particle_heat(c.heat, SurfaceContext{p.radius[i], T, c.environment_temperature, p.flags[i]});
+      const double q = heat_in(c, p, l, G, i, T, n, first);
       const int m = Physics::material_of(p, i);
       const double T_new = T + h * q / (p.thermal_mass[i] * Heat::heat_capacity(c.heat, m, T));  // eq. 11
       T_next[i] = T_new;
@@ -138,7 +153,47 @@ class HeatSubstepper {
   }
 
  private:
+  static TMS_HD TMS_INLINE double own_limit(double C, double sum) { return sum > 0 ? C / sum : HUGE_VAL; }
+
+  // sum_j G_ij over the stored conductances, with the surface's linearised conductance and the walls'.
+  template <class View>
+  static TMS_HD TMS_INLINE double conductance_sum(const Constants& c, const View& p, const PairListView& l,
+                                                  const double* G, int i) {
+    double sum = Physics::environment_conductance(c, p, i) + Physics::stored_wall_conductance(c, i);
+    if constexpr (Heat::has_pair_mechanisms) {
+      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) sum += G[k];
+      for (int k = l.reverse_offsets[i]; k < l.reverse_offsets[i + 1]; ++k) sum += G[l.reverse_pairs[k]];
+    } else {
+      (void)l, (void)G;
+    }
+    return sum;
+  }
+
+  // Q_i at the particle's temperature T: the pairs in the explicit update's order (i is `first`, heat in;
+  // then `second`, the pair's heat out of first), the isothermal walls (n, first: their share of the
+  // step's mean heat flow), the surface mechanisms.
+  template <class View>
+  static TMS_HD TMS_INLINE double heat_in(const Constants& c, const View& p, const PairListView& l, const double* G, int i,
+                                          double T, double n, bool first) {
+    double q = 0.0;
+    if constexpr (Heat::has_pair_mechanisms) {
+      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) q += G[k] * (p.temperature[l.second[k]] - T);
+      for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {
+        const int k = l.reverse_pairs[r];
+        q -= G[k] * (T - p.temperature[l.first[k]]);
+      }
+    } else {
+      (void)l, (void)G;
+    }
+    Physics::add_wall_substep_heat(c, i, T, n, first, q);  // isothermal walls (nothing without)
+    if constexpr (Heat::has_particle_mechanisms)
+      q += Heat::particle_heat(c.heat, SurfaceContext{p.radius[i], T, c.environment_temperature, p.flags[i]});
+    return q;
+  }
+
   vec<typename Storage::template stored_type<field::Temperature>> temperature_next_;
+  vec<typename Storage::template stored_type<field::Conductivity>> conductivity_next_;
+  vec<double> particle_limit_;
   HeatSubstepStats stats_;
 };
 
