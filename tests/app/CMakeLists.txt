@@ -31,3 +31,23 @@ function(tms_add_fire_process_tests)
   set_tests_properties(tms_fire_fuzz PROPERTIES TIMEOUT 300)
 endfunction()
 cmake_language(DEFER DIRECTORY "${PROJECT_SOURCE_DIR}" CALL tms_add_fire_process_tests)
+
+# scripts/calibrate recovers a known f* from a curve tms-fire made (calibrate_recovers.cmake; issue 20): about
+# a dozen 30 s scaled-down firings, one thread each.
+function(tms_add_calibrate_test)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(NOT TARGET tms_example_fast_firing OR NOT Python3_Interpreter_FOUND)
+    message(STATUS "tms-fire (host) or python3 missing: the calibration test is skipped")
+    return()
+  endif()
+  add_test(NAME tms_calibrate_recovers
+           COMMAND "${CMAKE_COMMAND}" "-DPYTHON=${Python3_EXECUTABLE}"
+                   "-DCALIBRATE=${PROJECT_SOURCE_DIR}/scripts/calibrate"
+                   "-DTMS_FIRE=$<TARGET_FILE:tms_example_fast_firing>"
+                   "-DSCENARIO=${PROJECT_SOURCE_DIR}/scenarios/instant_1050C_small.toml"
+                   "-DWORK=${PROJECT_BINARY_DIR}/tests/app/calibrate"
+                   -P "${CMAKE_CURRENT_FUNCTION_LIST_DIR}/calibrate_recovers.cmake")
+  set_tests_properties(tms_calibrate_recovers PROPERTIES LABELS app PROCESSORS 1 TIMEOUT 600
+                       ENVIRONMENT "OMP_NUM_THREADS=1")
+endfunction()
+cmake_language(DEFER DIRECTORY "${PROJECT_SOURCE_DIR}" CALL tms_add_calibrate_test)
