@@ -103,7 +103,10 @@ struct RunState {
     series.rows() = b.get_string(), profiles.rows() = b.get_string(), histograms.rows() = b.get_string();
     section.rows() = b.get_string(), defects.rows() = b.get_string();
     snapshots.resize(b.get_u64());
-    for (auto& e : snapshots) e.time = b.get_double(), e.file = b.get_string();
+    for (auto& e : snapshots) {  // a wall snapshot is part 1 of its time (fire_loop.hpp), by its name: walls_<step>.vtp
+      e.time = b.get_double(), e.file = b.get_string();
+      e.part = e.file.starts_with("walls_") ? 1 : 0;
+    }
     pores.resize(b.get_u64());
     for (auto& p : pores) p.centre.x = b.get_double(), p.centre.y = b.get_double(), p.centre.z = b.get_double(), p.radius = b.get_double();
     numerical_diameter = b.get_double();
