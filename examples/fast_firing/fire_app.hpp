@@ -160,10 +160,11 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   const tms::FurnaceProgram furnace = make_furnace(sc);
   cfg.environment_temperature = furnace.temperature(resuming ? cp.time : 0.0);
   if constexpr (WithWalls)  // placed on the green body at the start; a resumed run's as they were placed
-    if (!resuming) st.wall_placement = place_walls(sc, green, plan.unscaled_radius);
+    if (!resuming) st.wall_placement = place_walls(sc, green, plan.unscaled_radius, opt.scenario_file);
   Sim sim = [&]() -> Sim {
     if constexpr (WithWalls) {
       const FireWallSet walls = make_walls(sc, st.wall_placement);
+      if (!resuming) check_walls_at_start(sc, walls, green, plan.dt, cfg.max_step_displacement, opt.scenario_file);
       const auto law = make_wall_laws(sc);
       return resuming ? Sim(backend, cp, law, heat, cfg, walls) : Sim(backend, green, law, heat, cfg, walls);
     } else {

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <tms/core/particles.hpp>
@@ -28,12 +29,20 @@ using WallShapes = tms::Walls<tms::Plane, tms::Disc, tms::Rectangle, tms::Cylind
 using FireWallSet = tms::WallSet<tms::Plane, tms::Disc, tms::Rectangle, tms::CylinderWall>;
 inline constexpr int wall_material_slots = 2;  // law-table materials for the walls, after the two powders
 
+// "[[walls]] 2 (disc)": a wall as the scenario file numbers it, for messages.
+inline std::string wall_name(const tms::Scenario& sc, std::size_t k) {
+  return "[[walls]] " + std::to_string(k + 1) + " (" + sc.walls[k].shape + ")";
+}
+
 // A placed wall's offset from its scenario: a flat wall's shift along its unit normal, or a
 // cylinder's radius [m] (kept in the checkpoint, so that a resumed run has the walls it started with).
-inline std::vector<double> place_walls(const tms::Scenario& sc, const tms::ParticleSet& body, double R0) {
+// An outside cylinder placed "touching" around an axis that the body surrounds has no radius: a
+// tms::ScenarioError naming `where` (the scenario file) and the wall.
+inline std::vector<double> place_walls(const tms::Scenario& sc, const tms::ParticleSet& body, double R0, const std::string& where) {
   std::vector<double> out;
   const double depth = 0.01 * R0;  // the outermost particles' overlap with a wall placed "touching"
-  for (const tms::ScenarioWall& w : sc.walls) {
+  for (std::size_t k = 0; k < sc.walls.size(); ++k) {
+    const tms::ScenarioWall& w = sc.walls[k];
     const tms::Vec3 p{w.point[0], w.point[1], w.point[2]};
     tms::Vec3 n{w.normal[0], w.normal[1], w.normal[2]};
     n = (1.0 / tms::norm(n)) * n;
@@ -48,6 +57,11 @@ inline std::vector<double> place_walls(const tms::Scenario& sc, const tms::Parti
         const double rho = tms::norm(d - tms::dot(d, n) * n);
         r = w.side == "inside" ? std::max(r, rho + body.radius[i]) : std::min(r, rho - body.radius[i]);
       }
+      if (w.side == "outside" && !(r + depth > 0))
+        tms::detail::scenario_fail(where, wall_name(sc, k) + ": place = \"touching\" with side = \"outside\" fits a pin inside the "
+                                              "body's innermost particles, but the body surrounds its axis (a particle's surface reaches " +
+                                              detail::g(-r) + " m beyond it): no radius > 0 fits; move point (the axis) "
+                                              "off the body or into a hole of it, or give side = \"inside\"");
       out.push_back(w.side == "inside" ? r - depth : r + depth);
     } else {  // the lowest particle above the face along n, 1 % of R0 into it
       double lowest = HUGE_VAL;
@@ -106,6 +120,54 @@ inline FireWallSet make_walls(const tms::Scenario& sc, const std::vector<double>
               motion, m, thermal);
   }
   return set;
+}
+
+// The walls against the green body as the run starts (the dry run checks it too): no particle's centre
+// on or behind the surface of a plane or a cylinder (a half-space pushes such a particle back through
+// the body: docs/walls.md), and no wall moving by more per step than the particles may (the guard's
+// max_step_displacement of the smallest radius), or it passes through them between two steps.
+// Throws tms::ScenarioError naming `where` (the scenario file), the wall, the key, the value and the
+// allowed value.
+inline void check_walls_at_start(const tms::Scenario& sc, const FireWallSet& walls, const tms::ParticleSet& body, double dt,
+                                 double max_step_displacement, const std::string& where) {
+  using tms::detail::format_number;
+  if (body.size() == 0) return;
+  const double step = max_step_displacement * *std::min_element(body.radius.begin(), body.radius.end());  // [m]
+  for (std::size_t k = 0; k < sc.walls.size(); ++k) {
+    const tms::ScenarioWall& w = sc.walls[k];
+    auto fail = [&](const std::string& what) { tms::detail::scenario_fail(where, wall_name(sc, k) + ": " + what); };
+    std::size_t behind = 0, worst = 0;
+    double depth = 0;  // the worst particle's distance behind the surface [m]
+    walls.visit(static_cast<int>(k), [&](const auto& wall) {
+      using S = std::remove_cvref_t<decltype(wall.shape)>;
+      for (std::size_t i = 0; i < body.size(); ++i) {
+        const double d = S::nearest(wall.shape, body.position[i]).distance;  // < 0 only for a half-space
+        if (d > 0) continue;
+        if (behind++ == 0 || -d > depth) worst = i, depth = 0.0 - d;  // +0 for a centre on the surface
+      }
+    });
+    if (behind > 0) {
+      const tms::Vec3& x = body.position[worst];
+      fail(std::to_string(behind) + " of the " + std::to_string(body.size()) + " particles start with their centres on or " +
+           (w.shape == "cylinder" ? (w.side == "inside" ? "outside its surface" : "inside its surface") : "behind it") +
+           " (particle " + std::to_string(worst + 1) + " at (" + detail::g(x.x) + ", " + detail::g(x.y) + ", " + detail::g(x.z) +
+           ") m, " + detail::g(depth) + " m beyond it); a " + w.shape +
+           " holds the particles on one side (" + (w.shape == "cylinder" ? "its side" : "the side its normal points to") +
+           ") and would push these through the body: move point" + (w.shape == "cylinder" ? ", radius or side" : " or normal") +
+           ", or give place = \"touching\"");
+    }
+    const double speed = w.motion == "velocity" ? tms::detail::vector_norm(w.velocity) : w.motion == "pressure" ? w.approach_speed : 0.0;
+    if (speed * dt > step) {
+      const bool velocity = w.motion == "velocity";
+      const std::string value = velocity ? "velocity = [" + format_number(w.velocity[0]) + ", " + format_number(w.velocity[1]) + ", " +
+                                               format_number(w.velocity[2]) + "] m/s"
+                                         : "approach_speed = " + format_number(w.approach_speed) + " m/s";
+      fail(value + " moves the wall " + detail::g(speed * dt) + " m in a step of " + detail::g(dt) + " s, more than a particle may " +
+           "move in one (" + detail::g(max_step_displacement) + " of the smallest radius, " + detail::g(step) +
+           " m): it would pass through the particles; allowed: " + (velocity ? "|velocity|" : "approach_speed") + " <= " +
+           detail::g(step / dt) + " m/s at this time step (or lower [time] time_step)");
+    }
+  }
 }
 
 // The law table of a run with walls: the powders' pairs as make_laws<2>, each (powder, wall material)

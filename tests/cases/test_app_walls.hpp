@@ -3,7 +3,8 @@
 // neither sinters nor rubs leaving the free firing as it was), heat from an isothermal plate against
 // the body's heat content, hot pressing in a die (the punch's travel and load against its stated
 // dynamics, its pressure against the target, faster densification than the free firing), the walls'
-// snapshots in the PVD, and --resume with walls to the same bits. In process, on the ~250-particle
+// snapshots in the PVD, and --resume with walls to the same bits. Also the walls that do not fit the
+// body, refused with the file, the wall, the key and the allowed value. In process, on the ~250-particle
 // lattice of test_app_fire.hpp (a few hundred steps per run); tms-fire's fuzzing of [[walls]] runs the
 // binary (tests/app/fire_fuzz.cpp).
 #pragma once
@@ -319,6 +320,54 @@ TEST_CASE("tms-fire with walls: hot pressing in a die: the punch follows its dyn
     CHECK_MESSAGE(it != b.end(), name);
     if (it != b.end()) CHECK_MESSAGE(it->second == bytes, name, " differs from the straight run");
   }
+}
+
+TEST_CASE("tms-fire with walls: walls that do not fit the body are refused with the file, the wall, the key and the allowed value") {
+  using namespace tms_test_fire_walls;
+  const auto d = tms_test_fire::dir("walls-bad");
+  tms::write_file_atomic(d / "lattice.csv", tms_test_fire::lattice_csv());
+  struct Case {
+    const char* walls;
+    std::vector<const char*> message;
+  };
+  const std::vector<Case> cases = {
+      // before the fix: radius = -0.000000 from the library, the wall numbered from 0, no file
+      {"[[walls]]\nshape = 'cylinder'\nside = 'outside'\nplace = 'touching'\n",
+       {"[[walls]] 1 (cylinder): place = \"touching\" with side = \"outside\"", "the body surrounds its axis", "no radius > 0 fits"}},
+      // before the fix these ran to the end (exit 0): a plane through the body, the body behind a plane,
+      // a die around a third of it, a plate sweeping through it in one step, a punch tunnelling through it
+      {"[[walls]]\nshape = 'plane'\npoint = [0, 0, 2e-7]\n",
+       {"[[walls]] 1 (plane): 74 of the 259 particles start with their centres on or behind it", "move point or normal"}},
+      {"[[walls]]\nshape = 'plane'\npoint = [0, 0, -1.015e-7]\n[[walls]]\nshape = 'plane'\npoint = [0, 0, 1]\n",
+       {"[[walls]] 2 (plane): 259 of the 259 particles", "1 m beyond it"}},
+      {"[[walls]]\nshape = 'cylinder'\nradius = 4e-7\n", {"[[walls]] 1 (cylinder):", "on or outside its surface", "radius or side"}},
+      {"[[walls]]\nshape = 'plane'\nplace = 'touching'\nmotion = 'velocity'\nvelocity = [0, 0, 10]\n",
+       {"[[walls]] 1 (plane): velocity = [0.0, 0.0, 10.0] m/s moves the wall 0.05 m in a step of 0.005 s",
+        "allowed: |velocity| <= 1.015e-06 m/s at this time step"}},
+      {"[[walls]]\nshape = 'disc'\npoint = [0, 0, 2e-6]\nnormal = [0, 0, -1]\nradius = 1e-6\nplace = 'touching'\n"
+       "motion = 'pressure'\npressure = 1e6\napproach_speed = 1e-5\n",
+       {"[[walls]] 1 (disc): approach_speed = 1e-05 m/s", "allowed: approach_speed <= 1.015e-06 m/s"}},
+  };
+  for (const Case& c : cases) {
+    tms::write_file_atomic(d / "bad.toml", scenario_text("", 0.1, c.walls));
+    for (const bool dry : {true, false}) {
+      auto o = tms_test_fire::options(d / "bad.toml", d / "out");
+      o.dry_run = dry;
+      const auto r = tms_test_fire::run(o);
+      INFO(c.walls, dry ? " (dry run)" : "", ": ", r.err);
+      CHECK(r.code == fire::exit_usage);
+      CHECK(contains(r.err, (d / "bad.toml").string() + ": [[walls]]"));
+      for (const char* m : c.message) CHECK(contains(r.err, m));
+      CHECK_FALSE(fs::exists(d / "out"));
+    }
+  }
+  // the same walls, fitted: placed touching, or slower, run
+  tms::write_file_atomic(d / "good.toml", scenario_text("", 0.1,
+                                                        "[[walls]]\nshape = 'plane'\nplace = 'touching'\nmotion = 'velocity'\n"
+                                                        "velocity = [0, 0, 1e-6]\n[[walls]]\nshape = 'cylinder'\nplace = 'touching'\n"));
+  const auto r = tms_test_fire::run(tms_test_fire::options(d / "good.toml", d / "good"));
+  INFO(r.err);
+  CHECK(r.code == fire::exit_ok);
 }
 
 #endif
