@@ -58,6 +58,11 @@ inline tms::ParticleSet read_sample_file(const tms::Scenario& s, std::ostream& r
   if (static_cast<double>(p.size()) > tms::limits::max_particles)
     throw std::runtime_error(a.file + ": " + std::to_string(p.size()) + " particles; allowed: at most " +
                              tms::detail::format_number(tms::limits::max_particles) + " (what fits the memory)");
+  // one powder: a second is generated ([powder2]), and with [[walls]] the materials after it are the walls'
+  for (std::size_t i = 0; i < p.material.size(); ++i)
+    if (p.material[i] != 0)
+      throw std::runtime_error(a.file + ": particle " + std::to_string(i + 1) + " of the file has material " +
+                               std::to_string(p.material[i]) + "; a read body is of one powder: allowed: 0 (or no material column)");
   rep << "read " << p.size() << " particles from " << a.file << "\n";
   std::string header = csv_header(a.file);
   for (char& c : header) c = c == ' ' || c == '\t' || c == '\r' ? ',' : c;

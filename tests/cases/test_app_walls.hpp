@@ -4,7 +4,8 @@
 // the body's heat content, hot pressing in a die (the punch's travel and load against its stated
 // dynamics, its pressure against the target, faster densification than the free firing), the walls'
 // snapshots in the PVD, and --resume with walls to the same bits. Also the walls that do not fit the
-// body, refused with the file, the wall, the key and the allowed value. In process, on the ~250-particle
+// body, refused with the file, the wall, the key and the allowed value, and a read body's material
+// column (one powder, with walls as without). In process, on the ~250-particle
 // lattice of test_app_fire.hpp (a few hundred steps per run); tms-fire's fuzzing of [[walls]] runs the
 // binary (tests/app/fire_fuzz.cpp).
 #pragma once
@@ -368,6 +369,26 @@ TEST_CASE("tms-fire with walls: walls that do not fit the body are refused with 
   const auto r = tms_test_fire::run(tms_test_fire::options(d / "good.toml", d / "good"));
   INFO(r.err);
   CHECK(r.code == fire::exit_ok);
+}
+
+TEST_CASE("tms-fire: a read body is of one powder: its material column is 0, with walls as without") {
+  using namespace tms_test_fire_walls;
+  const auto d = tms_test_fire::dir("walls-material");
+  // material 1 with walls: a second powder (its [powder2] keys unused), before the fix run without a
+  // word; without walls the library's message named neither the file nor the column
+  std::string csv = tms_test_fire::lattice_csv();
+  csv.replace(csv.find('\n'), 1, ",material\n");
+  for (std::size_t at = csv.find('\n') + 1, n = 0; at < csv.size(); at = csv.find('\n', at) + 1, ++n)
+    csv.insert(csv.find('\n', at), n == 4 ? ",1" : ",0");
+  tms::write_file_atomic(d / "two.csv", csv);
+  for (const char* walls : {substrate, ""}) {
+    tms::write_file_atomic(d / "two.toml", scenario_text("", 0.1, walls));
+    const auto r = tms_test_fire::run(tms_test_fire::options(d / "two.toml", d / "out", {"sample.file=two.csv"}));
+    INFO(r.err);
+    CHECK(r.code == fire::exit_error);
+    CHECK(contains(r.err, (d / "two.csv").string() + ": particle 5 of the file has material 1; a read body is of one powder: allowed: 0"));
+    CHECK_FALSE(fs::exists(d / "out"));
+  }
 }
 
 #endif
