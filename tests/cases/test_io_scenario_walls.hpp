@@ -75,6 +75,9 @@ TEST_CASE("scenario: a bad wall is refused with the file, the wall, the key, the
   CHECK(e.find("needs a flat wall") != std::string::npos);
   e = error_of(f, furnace + "[[walls]]\nshape = \"plane\"\nmotion = \"pressure\"\npressure = 1e6\n");
   CHECK(e.find("a pressure-controlled plane needs area > 0") != std::string::npos);
+  e = error_of(f, furnace + "[[walls]]\nshape = \"disc\"\nradius = 1e-300\nmotion = \"pressure\"\npressure = 1e6\n");
+  CHECK(e.find("[[walls]] 1 (disc): a punch's pressure needs an area > 0 m^2, and this disc's own is 0.0 m^2") !=
+        std::string::npos);  // before the fix: the library's "motion.area = 0.000000 ... for an infinite plane", exit 1
   e = error_of(f, furnace + "[[walls]]\nshape = \"plane\"\nnormal = [0, 0]\n");
   CHECK(e.find("normal has 2 numbers; allowed: three") != std::string::npos);
   e = error_of(f, furnace + "[[walls]]\nshape = \"plane\"\nnormal = [0, 0, 0]\n");
@@ -86,6 +89,40 @@ TEST_CASE("scenario: a bad wall is refused with the file, the wall, the key, the
   CHECK(e.find("3 different materials") != std::string::npos);
   tms::Scenario s;
   CHECK_THROWS_WITH_AS(tms::apply_override(s, "walls.shape=disc"), doctest::Contains("not with --set"), tms::ScenarioError);
+}
+
+TEST_CASE("scenario: a wall key that the wall's shape, motion or thermal condition does not use is refused, not ignored") {
+  using tms_test_io::error_of;
+  const auto f = tms_test_io::temp_dir("walls_unused") / "unused.toml";
+  const std::string furnace = "[furnace]\nhold_temperature = 1523.15\nhold_time = 10.0\n[[walls]]\n";
+  // before the fix only the keys of another motion (the 7th and the 8th) were refused; the rest ran, ignored
+  const std::pair<const char*, const char*> cases[] = {
+      {"shape = \"plane\"\nradius = 1e-6\n", "[[walls]] 1 (plane): radius = 1e-06 is a disc's or a cylinder's key; this wall is a plane"},
+      {"shape = \"disc\"\nradius = 1e-6\nwidth = 1e-6\n", "width = 1e-06 is a rectangle's key; this wall is a disc"},
+      {"shape = \"plane\"\nlength = 1e-6\n", "length = 1e-06 is a rectangle's or a cylinder's key"},
+      {"shape = \"disc\"\nradius = 1e-6\naxis = [0, 1, 0]\n", "axis = [0.0, 1.0, 0.0] is a rectangle's key"},
+      {"shape = \"plane\"\nside = \"outside\"\n", "side = \"outside\" is a cylinder's key"},
+      {"shape = \"plane\"\napproach_speed = 1e-8\n", "approach_speed = 1e-08 is a punch's (motion = \"pressure\") key; this wall is a plane "
+                                                       "with motion = \"fixed\""},
+      {"shape = \"plane\"\nmotion = \"velocity\"\nvelocity = [0, 0, 1e-9]\npressure = 1e6\n",
+       "pressure = 1e+06 is a punch's (motion = \"pressure\") key; this wall is a plane with motion = \"velocity\""},
+      {"shape = \"disc\"\nradius = 1e-6\nmotion = \"pressure\"\npressure = 1e6\nvelocity = [0, 0, 1e-9]\n",
+       "velocity = [0.0, 0.0, 1e-09] is motion = \"velocity\"'s key"},
+      {"shape = \"plane\"\nconductivity = 7.0\n", "conductivity = 7.0 is an isothermal wall's (thermal = \"isothermal\") key; this wall is "
+                                                 "a plane with motion = \"fixed\" and thermal = \"adiabatic\" (leave the key out)"},
+      {"shape = \"plane\"\ntemperature = 1500.0\n", "temperature = 1500.0 is an isothermal wall's"},
+  };
+  for (const auto& [wall, message] : cases) {
+    const std::string e = error_of(f, furnace + wall);
+    INFO(wall, ": ", e);
+    CHECK(e.find(f.string()) != std::string::npos);
+    CHECK(e.find(message) != std::string::npos);
+  }
+  // a key at its default is not "given": the resolved TOML of every wall lists them all and rereads
+  const auto dir = tms_test_io::temp_dir("walls_unused_defaults");
+  tms::write_file_atomic(dir / "die.toml", tms_test_walls_io::die);
+  tms::write_file_atomic(dir / "resolved.toml", tms::scenario_to_toml(tms::read_scenario(dir / "die.toml")));
+  CHECK(tms::read_scenario(dir / "resolved.toml").walls.size() == 3);
 }
 
 #endif

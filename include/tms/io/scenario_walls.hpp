@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "tms/io/scenario.hpp"
 #include "tms/io/scenario_wall.hpp"
@@ -64,6 +65,48 @@ inline std::string wall_reference_rows() {
   return out;
 }
 inline bool is_flat_wall(const ScenarioWall& w) { return w.shape != "cylinder"; }
+
+// The first key given (other than its default) that this wall's shape, motion or thermal condition
+// does not use, as a message ("" if none): it would be ignored, so it is refused.
+inline std::string unused_wall_key(const ScenarioWall& w) {
+  struct Use {
+    const char* key;
+    const char* whose;
+    bool used;
+  };
+  const bool disc = w.shape == "disc", rectangle = w.shape == "rectangle", cylinder = w.shape == "cylinder";
+  const bool punch = w.motion == "pressure";
+  const Use uses[] = {
+      {"axis", "a rectangle's", rectangle},
+      {"radius", "a disc's or a cylinder's", disc || cylinder},
+      {"length", "a rectangle's or a cylinder's", rectangle || cylinder},
+      {"width", "a rectangle's", rectangle},
+      {"side", "a cylinder's", cylinder},
+      {"velocity", "motion = \"velocity\"'s", w.motion == "velocity"},
+      {"pressure", "a punch's (motion = \"pressure\")", punch},
+      {"approach_speed", "a punch's (motion = \"pressure\")", punch},
+      {"mass", "a punch's (motion = \"pressure\")", punch},
+      {"area", "a punch's (motion = \"pressure\")", punch},
+      {"temperature", "an isothermal wall's (thermal = \"isothermal\")", w.thermal == "isothermal"},
+      {"conductivity", "an isothermal wall's (thermal = \"isothermal\")", w.thermal == "isothermal"},
+  };
+  std::vector<std::string> given, defaults;  // every key's value as TOML, in visit order
+  ScenarioWall a = w, b;
+  auto text = [](std::vector<std::string>& out) {
+    return [&out](const ScenarioField& f) { out.push_back(f.key + std::string("=") + format_value(f, [](const std::string& v) { return "\"" + v + "\""; })); };
+  };
+  visit_wall_fields(a, text(given));
+  visit_wall_fields(b, text(defaults));
+  for (const Use& u : uses) {
+    if (u.used) continue;
+    const std::string prefix = u.key + std::string("=");
+    for (std::size_t k = 0; k < given.size(); ++k)
+      if (given[k].rfind(prefix, 0) == 0 && given[k] != defaults[k])
+        return u.key + std::string(" = ") + given[k].substr(prefix.size()) + " is " + u.whose + " key; this wall is a " + w.shape +
+               " with motion = \"" + w.motion + "\" and thermal = \"" + w.thermal + "\" (leave the key out)";
+  }
+  return "";
+}
 inline double vector_norm(const std::vector<double>& v) { return v.size() == 3 ? std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) : 0.0; }
 }  // namespace detail
 
@@ -94,11 +137,12 @@ inline void validate_walls(const Scenario& sc, const std::string& where) {
       if (!detail::is_flat_wall(w)) fail("motion = \"pressure\" needs a flat wall (plane, disc or rectangle): a punch presses along its face normal");
       if (!(w.pressure > 0)) fail("motion = \"pressure\" needs pressure > 0 Pa (pressure = " + format_number(w.pressure) + ")");
       if (w.shape == "plane" && !(w.area > 0)) fail("a pressure-controlled plane needs area > 0 m^2 (a plane has no area of its own)");
-    } else if (w.pressure != 0 || w.mass != 0 || w.area != 0) {
-      fail("pressure, mass and area are a punch's (motion = \"pressure\"); this wall's motion is \"" + w.motion + "\"");
+      const double own = w.shape == "disc" ? 3.14159265358979323846 * w.radius * w.radius : w.length * w.width;
+      if (w.shape != "plane" && !(w.area > 0) && !(own > 0))
+        fail("a punch's pressure needs an area > 0 m^2, and this " + w.shape + "'s own is " + format_number(own) +
+             " m^2 (radius, or length times width, too small): give area, or a larger " + (w.shape == "disc" ? "radius" : "length and width"));
     }
-    if (w.motion != "velocity" && (w.velocity[0] != 0 || w.velocity[1] != 0 || w.velocity[2] != 0))
-      fail("velocity is for motion = \"velocity\"; this wall's motion is \"" + w.motion + "\"");
+    if (const std::string unused = detail::unused_wall_key(w); !unused.empty()) fail(unused);
     if (w.thermal == "isothermal") {
       const double T = w.temperature > 0 ? w.temperature : sc.furnace.hold_temperature;
       if (sc.material.properties == "alumina" && (T < limits::alumina_min_temperature || T > limits::alumina_max_temperature))
