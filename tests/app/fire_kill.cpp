@@ -1,7 +1,9 @@
 // fire_kill: tms-fire killed with SIGKILL at random (seeded) moments, then resumed, ends with the same
 // bits as an uninterrupted run: series, profiles, histograms, section, PVD, every VTU and particle CSV
 // snapshot and the checkpoint, byte for byte, and no temporary left. Also SIGTERM and SIGHUP: a clean
-// stop (a message, a final checkpoint, the exit codes 143 and 129) that resumes to the same bits.
+// stop (a message, a final checkpoint, the exit codes 143 and 129) that resumes to the same bits. And
+// two SIGKILL trials of the same body in a die, on a hot substrate, under a punch ([[walls]]): the walls'
+// snapshots (walls_<step>.vtp) and their series columns too.
 //
 //   tms_fire_kill TMS_FIRE WORK_DIR [SEED] [TRIALS]
 //
@@ -33,6 +35,16 @@ const char* scenario_text =
     "[time]\ntime_step = 5e-3\n"
     "[output]\nseries_interval = 0.05\nprofile_times = [10, 30]\nvtu_interval = 0.5\ncsv_interval = 1000\n"
     "checkpoint_interval = 0.25\nprobe_count = 3\nplots = false\n";
+
+// The same run, shorter, with walls: a die fitted to the body, a substrate at the hold temperature that
+// the powder sinters to, and a punch holding 30 MPa on its top.
+const char* walls_text =
+    "[[walls]]\nshape = 'cylinder'\nplace = 'touching'\nyoungs_modulus = 'rigid'\nfriction = 0.3\n"
+    "[[walls]]\nshape = 'plane'\nplace = 'touching'\nthermal = 'isothermal'\ntemperature = 'hold'\nconductivity = 7.0\n"
+    "sinters = true\n"
+    "[[walls]]\nshape = 'disc'\npoint = [0, 0, 2e-6]\nnormal = [0, 0, -1]\nradius = 1.5e-6\nplace = 'touching'\n"
+    "motion = 'pressure'\npressure = 30e6\narea = 2e-12\napproach_speed = 1e-7\nmass = 500.0\nyoungs_modulus = 'rigid'\n"
+    "friction = 0.3\n";
 
 struct Fire {
   std::string binary;
@@ -81,6 +93,41 @@ void compare(const fs::path& ref, const fs::path& dir, const std::string& trial)
   for (const auto& t : temporaries(dir)) fail(trial + ": temporary " + t + " left");
 }
 
+// `trials` runs of `scenario` killed with SIGKILL at random moments (the first run and its resumption),
+// each then finished and compared with the uninterrupted run `ref` (which took `ref_seconds`).
+void kill_trials(Fire& fire, const fs::path& scenario, const fs::path& ref, double ref_seconds, int trials, const std::string& name,
+                 Random& rng, std::uint64_t seed) {
+  for (int k = 0; k < trials; ++k) {
+    const fs::path dir = fire.work / (name + std::to_string(k));
+    const std::string trial = "SIGKILL trial " + name + std::to_string(k) + " (seed " + std::to_string(seed) + ")";
+    std::vector<double> at;
+    double left = ref_seconds;  // about what the run has still to do
+    for (int n = 0; n < 2; ++n) {
+      const double moment = (0.02 + 0.8 * rng.uniform()) * left;
+      left -= moment;
+      Child c = n == 0 ? fire.start({scenario.string(), "--out", dir.string()}) : fire.start({"--resume", dir.string()});
+      std::this_thread::sleep_for(std::chrono::duration<double>(moment));
+      kill(c.pid, SIGKILL);
+      const Ended e = wait(c, fire.limit);
+      at.push_back(e.signal == SIGKILL ? moment : -1);  // -1: it ended (or failed) before the kill
+      if (n == 1 && e.signal != SIGKILL && e.code != 0 && e.code != 2) fail(trial + ": the resumed run failed: " + e.err);
+    }
+    std::printf("%s: killed at %.3f s and %.3f s of wall time (-1: not killed)\n", trial.c_str(), at[0], at[1]);
+    if (finish(fire, dir, scenario)) compare(ref, dir, trial);
+  }
+}
+
+// The uninterrupted run of `scenario` into `dir`; its wall time, or -1 (a failure) if it failed.
+double uninterrupted(Fire& fire, const fs::path& scenario, const fs::path& dir) {
+  const Ended ref = fire.run({scenario.string(), "--out", dir.string()});
+  if (ref.code != 0) {
+    fail("the uninterrupted run " + dir.string() + ": exit " + std::to_string(ref.code) + ": " + ref.err);
+    return -1;
+  }
+  std::printf("uninterrupted run %s: %.2f s, %zu files\n", dir.filename().c_str(), ref.seconds, files_of(dir).size());
+  return ref.seconds;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -98,32 +145,19 @@ int main(int argc, char** argv) {
   const fs::path scenario = fire.work / "kill.toml";
   write(scenario, scenario_text);
 
-  const Ended ref = fire.run({scenario.string(), "--out", (fire.work / "ref").string()});
-  if (ref.code != 0) {
-    std::printf("FAIL: the uninterrupted run: exit %d: %s\n", ref.code, ref.err.c_str());
-    return 1;
-  }
-  std::printf("uninterrupted run: %.2f s, %zu files\n", ref.seconds, files_of(fire.work / "ref").size());
+  const double ref_seconds = uninterrupted(fire, scenario, fire.work / "ref");
+  if (ref_seconds < 0) return 1;
 
   // SIGKILL at random moments, in the first run and in a resumed one
-  for (int k = 0; k < trials; ++k) {
-    const fs::path dir = fire.work / ("kill" + std::to_string(k));
-    const std::string trial = "SIGKILL trial " + std::to_string(k) + " (seed " + std::to_string(seed) + ")";
-    std::vector<double> at;
-    double left = ref.seconds;  // about what the run has still to do
-    for (int n = 0; n < 2; ++n) {
-      const double moment = (0.02 + 0.8 * rng.uniform()) * left;
-      left -= moment;
-      Child c = n == 0 ? fire.start({scenario.string(), "--out", dir.string()}) : fire.start({"--resume", dir.string()});
-      std::this_thread::sleep_for(std::chrono::duration<double>(moment));
-      kill(c.pid, SIGKILL);
-      const Ended e = wait(c, fire.limit);
-      at.push_back(e.signal == SIGKILL ? moment : -1);  // -1: it ended (or failed) before the kill
-      if (n == 1 && e.signal != SIGKILL && e.code != 0 && e.code != 2) fail(trial + ": the resumed run failed: " + e.err);
-    }
-    std::printf("%s: killed at %.3f s and %.3f s of wall time (-1: not killed)\n", trial.c_str(), at[0], at[1]);
-    if (finish(fire, dir, scenario)) compare(fire.work / "ref", dir, trial);
-  }
+  kill_trials(fire, scenario, fire.work / "ref", ref_seconds, trials, "kill", rng, seed);
+
+  // the same with walls (two trials: the walls' own state is what they add)
+  const fs::path walled = fire.work / "walls.toml";
+  std::string text = scenario_text;
+  text.replace(text.find("hold_time = 60"), 14, "hold_time = 15");
+  write(walled, text + walls_text);
+  if (const double s = uninterrupted(fire, walled, fire.work / "ref-walls"); s > 0)
+    kill_trials(fire, walled, fire.work / "ref-walls", s, 2, "walls", rng, seed);
 
   // SIGTERM and SIGHUP: a clean stop once the run steps (series.csv is written at step 0)
   for (const int sig : {SIGTERM, SIGHUP}) {
@@ -133,7 +167,7 @@ int main(int argc, char** argv) {
     while (!fs::exists(dir / "series.csv") &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - c.start).count() < fire.limit)
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    std::this_thread::sleep_for(std::chrono::duration<double>(0.2 * ref.seconds));
+    std::this_thread::sleep_for(std::chrono::duration<double>(0.2 * ref_seconds));
     kill(c.pid, sig);
     const Ended e = wait(c, fire.limit);
     const int expected = 128 + sig;
