@@ -322,8 +322,9 @@ class Simulation {
 
   // The explicit update: dt below the limit. Heat on its own clock: the sub-steps it needs within the
   // policy's bound (the first step's count; every step checks its own).
-  void check_heat_step() {
-    const double limit = max_stable_heat_step();
+  void check_heat_step() { check_heat_step(max_stable_heat_step()); }
+  // The same check against a given limit [s] (tms/distributed/: the limit reduced over every rank).
+  void check_heat_step(double limit) {
     if constexpr (heat_substepped) {
       if (limit > 0 && !(config_.time_step <= heat_integration_type::max_substeps * heat_integration_type::safety * limit))
         throw HeatStepError("tms::Simulation: the heat equation needs " +
