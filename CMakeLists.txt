@@ -1,6 +1,6 @@
 # tms: a header-only C++20 DEM library for sintering of powder compacts under heat.
 # Targets: tms::tms (the headers), tms::openmp (host backend), tms::cuda (CUDA/Thrust backend, with
-# TMS_ENABLE_CUDA) and tms::cuda_on_cpu (the CUDA backend's source compiled by the host compiler over
+# TMS_ENABLE_CUDA), tms::mpi (the distributed layer over MPI, with TMS_ENABLE_MPI) and tms::cuda_on_cpu (the CUDA backend's source compiled by the host compiler over
 # Thrust's OpenMP device system, whenever the CCCL headers are found). Optional components, each made
 # only when its dependency is found: tms::benchmark (Google Benchmark) and tms::toml (toml++). The
 # library's targets carry usage requirements only: no global flags, no warnings (those are set on our
@@ -25,6 +25,7 @@ include(CMakeDependentOption)
 
 # ---- options ------------------------------------------------------------------------------------
 option(TMS_ENABLE_CUDA "Build the CUDA (Thrust) backend target tms::cuda and its tests" OFF)
+option(TMS_ENABLE_MPI "Build tms::mpi (tms/distributed/: domain decomposition over MPI) and its tests" OFF)
 option(TMS_BUILD_TESTS "Build the doctest suites and header checks" ${PROJECT_IS_TOP_LEVEL})
 option(TMS_BUILD_EXAMPLES "Build the example programs (build/bin/tms-*)" ${PROJECT_IS_TOP_LEVEL})
 option(TMS_BUILD_BENCHMARKS "Build the Google Benchmark drivers" ${PROJECT_IS_TOP_LEVEL})
@@ -132,6 +133,8 @@ endif()
 # alone against its component's target (tests/headers) and installed only with that component.
 set(TMS_BENCHMARK_HEADERS tms/benchmark/timing.hpp)
 set(TMS_TOML_HEADERS tms/io/scenario_toml.hpp)
+file(GLOB TMS_MPI_HEADERS CONFIGURE_DEPENDS RELATIVE "${PROJECT_SOURCE_DIR}/include"
+     "${PROJECT_SOURCE_DIR}/include/tms/distributed/*.hpp")
 set(_tms_components "")
 if(TARGET benchmark::benchmark)
   add_library(tms_benchmark INTERFACE)  # the timed loops of tms/benchmark/timing.hpp
@@ -146,6 +149,15 @@ if(TARGET tomlplusplus::tomlplusplus)
   set_target_properties(tms_toml PROPERTIES EXPORT_NAME toml)
   target_link_libraries(tms_toml INTERFACE tms tomlplusplus::tomlplusplus)
   list(APPEND _tms_components toml)
+endif()
+
+if(TMS_ENABLE_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)  # Debian: libopenmpi-dev openmpi-bin (scripts/install-deps --mpi)
+  add_library(tms_mpi INTERFACE)  # the distributed layer: tms/distributed/*.hpp
+  add_library(tms::mpi ALIAS tms_mpi)
+  set_target_properties(tms_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(tms_mpi INTERFACE tms MPI::MPI_CXX)
+  list(APPEND _tms_components mpi)
 endif()
 
 if(TMS_ENABLE_CUDA)
@@ -216,7 +228,7 @@ if(PROJECT_IS_TOP_LEVEL)
     set(_tms_components_text "none (no Google Benchmark, no toml++)")
   endif()
   message(STATUS "tms ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}; CUDA ${TMS_ENABLE_CUDA}; "
-                 "Thrust-OMP ${TMS_ENABLE_THRUST_OMP}; tests ${TMS_BUILD_TESTS}; "
+                 "Thrust-OMP ${TMS_ENABLE_THRUST_OMP}; MPI ${TMS_ENABLE_MPI}; tests ${TMS_BUILD_TESTS}; "
                  "examples ${TMS_BUILD_EXAMPLES}; benchmarks ${TMS_BUILD_BENCHMARKS}; "
                  "optional components: ${_tms_components_text}")
 endif()

@@ -1,6 +1,6 @@
 # Install rules: the headers (include/ and each backend's include tree land in one include folder),
 # the exported targets tms::tms, tms::openmp, tms::cuda_on_cpu and tms::cuda (those that were
-# configured), the optional components tms::benchmark and tms::toml (where their dependency was found:
+# configured), the optional components tms::benchmark, tms::toml and tms::mpi (where their dependency was found:
 # each in an export file of its own, with its headers), and tmsConfig.cmake + tmsConfigVersion.cmake
 # for find_package(tms).
 include(CMakePackageConfigHelpers)
@@ -11,7 +11,7 @@ set(TMS_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/tms" CACHE STRING
 # A component's headers are left out of the include tree and installed with the component.
 set(_tms_header_patterns FILES_MATCHING PATTERN "*.hpp" PATTERN "*.h" PATTERN "*.cuh" PATTERN "*.inl")
 set(_tms_component_excludes "")
-foreach(_header IN LISTS TMS_BENCHMARK_HEADERS TMS_TOML_HEADERS)
+foreach(_header IN LISTS TMS_BENCHMARK_HEADERS TMS_TOML_HEADERS TMS_MPI_HEADERS)
   string(REGEX REPLACE "([.+])" "\\\\\\1" _escaped "${_header}")
   list(APPEND _tms_component_excludes REGEX "/include/${_escaped}$" EXCLUDE)
 endforeach()
@@ -54,6 +54,11 @@ set(TMS_CONFIG_HAS_TOML OFF)
 if(TARGET tms_toml)
   set(TMS_CONFIG_HAS_TOML ON)
   tms_install_component(toml tmsTomlTargets ${TMS_TOML_HEADERS})
+endif()
+set(TMS_CONFIG_HAS_MPI OFF)
+if(TARGET tms_mpi)
+  set(TMS_CONFIG_HAS_MPI ON)
+  tms_install_component(mpi tmsMpiTargets ${TMS_MPI_HEADERS})
 endif()
 configure_package_config_file("${CMAKE_CURRENT_LIST_DIR}/tmsConfig.cmake.in"
   "${PROJECT_BINARY_DIR}/tmsConfig.cmake" INSTALL_DESTINATION "${TMS_INSTALL_CMAKEDIR}")

@@ -42,6 +42,11 @@ endif()
 
 add_subdirectory(headers)
 
+# The distributed layer under mpiexec with 1 to 4 ranks (TMS_ENABLE_MPI=ON).
+if(TARGET tms::mpi)
+  add_subdirectory(mpi)
+endif()
+
 # tms-fire as a process: SIGKILL/SIGTERM/SIGHUP and resume, fuzzed input (tests/app/CMakeLists.txt).
 add_subdirectory(app)
 

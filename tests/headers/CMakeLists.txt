@@ -1,7 +1,7 @@
 # Every public header compiles alone: one generated translation unit per header, each including its
 # header twice (the second include checks the guard), collected in OBJECT libraries that are part of
 # the test build. include/tms/** is compiled against tms::tms alone (no backend leaks into it), except
-# the headers of an optional component (TMS_BENCHMARK_HEADERS, TMS_TOML_HEADERS in the top-level
+# the headers of an optional component (TMS_BENCHMARK_HEADERS, TMS_TOML_HEADERS, TMS_MPI_HEADERS in the top-level
 # CMakeLists.txt), each compiled against its component's target; each backend's headers against its
 # own target; the CUDA backend's under the Thrust OpenMP flags.
 
@@ -37,7 +37,7 @@ endfunction()
 
 set(_tms_include "${PROJECT_SOURCE_DIR}/include")
 tms_add_header_checks(tms_header_checks_core "${_tms_include}" tms::tms
-                      EXCLUDE ${TMS_BENCHMARK_HEADERS} ${TMS_TOML_HEADERS})
+                      EXCLUDE ${TMS_BENCHMARK_HEADERS} ${TMS_TOML_HEADERS} ${TMS_MPI_HEADERS})
 if(TARGET tms::benchmark)
   tms_add_header_checks(tms_header_checks_benchmark "${_tms_include}" tms::benchmark ONLY ${TMS_BENCHMARK_HEADERS})
 else()
@@ -47,6 +47,9 @@ if(TARGET tms::toml)
   tms_add_header_checks(tms_header_checks_toml "${_tms_include}" tms::toml ONLY ${TMS_TOML_HEADERS})
 else()
   message(STATUS "tests/headers: no toml++: ${TMS_TOML_HEADERS} not checked")
+endif()
+if(TARGET tms::mpi)
+  tms_add_header_checks(tms_header_checks_mpi "${_tms_include}" tms::mpi ONLY ${TMS_MPI_HEADERS})
 endif()
 tms_add_header_checks(tms_header_checks_openmp "${PROJECT_SOURCE_DIR}/backends/openmp" tms::openmp)
 if(TARGET tms::cuda_on_cpu)

@@ -1,0 +1,168 @@
+// tms/distributed/communicator.hpp: the few MPI collectives the distributed layer uses, over a
+// communicator it does not own (MPI_COMM_WORLD, or one split from it): reductions of a few numbers,
+// a broadcast, and the all-to-all exchange of byte buffers that migration and gathering are made of.
+// Every call here is collective: every rank of the communicator makes it, in the same order.
+// Host buffers only (a CUDA rank stages its data through the host; MPI need not be CUDA-aware).
+#pragma once
+
+#include <mpi.h>
+
+#include <cstddef>
+#include <cstring>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+namespace tms::distributed {
+
+// Raised on every rank when one rank's part of a collective step failed (the failing rank throws its
+// own exception; the others this one, with its message).
+struct RemoteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+class Communicator {
+ public:
+  explicit Communicator(MPI_Comm comm = MPI_COMM_WORLD) : comm_(comm) {
+    int initialized = 0;
+    MPI_Initialized(&initialized);
+    if (!initialized) throw std::logic_error("tms::distributed::Communicator: MPI_Init has not been called");
+    MPI_Comm_rank(comm_, &rank_);
+    MPI_Comm_size(comm_, &size_);
+  }
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool root() const { return rank_ == 0; }
+  MPI_Comm comm() const { return comm_; }
+
+  // The largest / smallest / sum of each rank's value (NaN-safe max: a NaN anywhere gives NaN).
+  double max(double v) const { return reduce(v, MPI_MAX); }
+  double min(double v) const { return reduce(v, MPI_MIN); }
+  long long sum(long long v) const {
+    long long out = 0;
+    MPI_Allreduce(&v, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+    return out;
+  }
+  // Element-wise sums of a vector of counts (every rank passes the same length).
+  std::vector<long long> sum(const std::vector<long long>& v) const {
+    std::vector<long long> out(v.size());
+    MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_LONG_LONG, MPI_SUM, comm_);
+    return out;
+  }
+  // The largest of each rank's flags, element-wise (bit or for 0/1 flags).
+  std::vector<int> max(const std::vector<int>& v) const {
+    std::vector<int> out(v.size());
+    MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_INT, MPI_MAX, comm_);
+    return out;
+  }
+
+  // Root's value of a trivially copyable value or of a vector of them, on every rank.
+  template <class T>
+  void broadcast(std::vector<T>& v, int from = 0) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    unsigned long long n = v.size();
+    MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, from, comm_);
+    v.resize(n);
+    broadcast_bytes(v.data(), n * sizeof(T), from);
+  }
+  template <class T>
+  T broadcast_value(T v, int from = 0) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    broadcast_bytes(&v, sizeof(T), from);
+    return v;
+  }
+  std::string broadcast(std::string s, int from = 0) const {
+    std::vector<char> v(s.begin(), s.end());
+    broadcast(v, from);
+    return std::string(v.begin(), v.end());
+  }
+
+  // to[r] goes to rank r; returns what every rank sent to this one, concatenated in rank order (and,
+  // in from_rank, where each rank's part starts: size() + 1 offsets in elements).
+  template <class T>
+  std::vector<T> exchange(const std::vector<std::vector<T>>& to, std::vector<std::size_t>* from_rank = nullptr) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    if (to.size() != static_cast<std::size_t>(size_))
+      throw std::logic_error("tms::distributed::Communicator::exchange: one buffer per rank expected");
+    std::vector<long long> send_count(size_), recv_count(size_);
+    for (int r = 0; r < size_; ++r) send_count[r] = static_cast<long long>(to[r].size() * sizeof(T));
+    MPI_Alltoall(send_count.data(), 1, MPI_LONG_LONG, recv_count.data(), 1, MPI_LONG_LONG, comm_);
+    std::vector<int> sc(size_), sd(size_), rc(size_), rd(size_);
+    std::vector<char> send;
+    long long s_total = 0, r_total = 0;
+    for (int r = 0; r < size_; ++r) {
+      sd[r] = checked_int(s_total);
+      sc[r] = checked_int(send_count[r]);
+      rd[r] = checked_int(r_total);
+      rc[r] = checked_int(recv_count[r]);
+      s_total += send_count[r];
+      r_total += recv_count[r];
+    }
+    checked_int(s_total), checked_int(r_total);
+    send.resize(static_cast<std::size_t>(s_total));
+    for (int r = 0; r < size_; ++r)
+      if (!to[r].empty()) std::memcpy(send.data() + sd[r], to[r].data(), to[r].size() * sizeof(T));
+    std::vector<T> out(static_cast<std::size_t>(r_total) / sizeof(T));
+    MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(), MPI_BYTE, comm_);
+    if (from_rank) {
+      from_rank->assign(size_ + 1, 0);
+      for (int r = 0; r < size_; ++r) (*from_rank)[r + 1] = (*from_rank)[r] + static_cast<std::size_t>(recv_count[r]) / sizeof(T);
+    }
+    return out;
+  }
+
+  // Every rank's vector on rank 0, concatenated in rank order (empty elsewhere).
+  template <class T>
+  std::vector<T> gather(const std::vector<T>& mine) const {
+    std::vector<std::vector<T>> to(size_);
+    to[0] = mine;
+    return exchange(to);
+  }
+
+  // Point-to-point exchange with a few peers, for the ghost refresh: send[k] (send_count[k] elements
+  // at send_offset[k]) goes to peer[k] and recv gets what each peer sends (recv_count, recv_offset).
+  template <class T>
+  void neighbour_exchange(const std::vector<int>& peers, const T* send, const std::vector<std::size_t>& send_offset,
+                          T* recv, const std::vector<std::size_t>& recv_offset, int tag = 717) const {
+    static_assert(std::is_trivially_copyable_v<T>);
+    std::vector<MPI_Request> requests(2 * peers.size());
+    for (std::size_t k = 0; k < peers.size(); ++k) {
+      const std::size_t n = (recv_offset[k + 1] - recv_offset[k]) * sizeof(T);
+      MPI_Irecv(recv + recv_offset[k], checked_int(static_cast<long long>(n)), MPI_BYTE, peers[k], tag, comm_, &requests[k]);
+    }
+    for (std::size_t k = 0; k < peers.size(); ++k) {
+      const std::size_t n = (send_offset[k + 1] - send_offset[k]) * sizeof(T);
+      MPI_Isend(send + send_offset[k], checked_int(static_cast<long long>(n)), MPI_BYTE, peers[k], tag, comm_,
+                &requests[peers.size() + k]);
+    }
+    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+  }
+
+ private:
+  double reduce(double v, MPI_Op op) const {
+    // MPI_MAX/MPI_MIN do not define NaN; carry "some rank has NaN" beside the value.
+    const bool nan = v != v;
+    int any_nan = nan, any = 0;
+    MPI_Allreduce(&any_nan, &any, 1, MPI_INT, MPI_MAX, comm_);
+    if (any) return std::numeric_limits<double>::quiet_NaN();
+    double out = 0;
+    MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, op, comm_);
+    return out;
+  }
+  void broadcast_bytes(void* data, std::size_t bytes, int from) const {
+    MPI_Bcast(data, checked_int(static_cast<long long>(bytes)), MPI_BYTE, from, comm_);
+  }
+  static int checked_int(long long bytes) {
+    if (bytes > std::numeric_limits<int>::max())
+      throw std::length_error("tms::distributed: one message of " + std::to_string(bytes) +
+                              " bytes; MPI's int counts allow at most 2^31 - 1 (use more ranks)");
+    return static_cast<int>(bytes);
+  }
+
+  MPI_Comm comm_;
+  int rank_ = 0, size_ = 1;
+};
+
+}  // namespace tms::distributed

@@ -1,0 +1,419 @@
+// tms/distributed/distributed_simulation.hpp: a Simulation spread over the ranks of an MPI
+// communicator, giving the same bits as one rank (and as a plain tms::Simulation) on any number of ranks.
+//
+// It is a policy over the backend, not a second solver: each rank runs an ordinary
+// tms::Simulation<B, Policies...> (the same law, heat and integrator code) over the particles it owns
+// plus ghosts, the other ranks' particles within reach of its slab (tms/distributed/slab_decomposition.hpp).
+// Particles keep their index in the starting ParticleSet for the whole run: that is their global id,
+// and each rank keeps its particles, owned and ghosts together, sorted by global id. Why that gives
+// the one-rank bits: the core sums each particle's pairs in a fixed order, its row of the half list
+// (partners j > i, ascending) and then its transposed row (partners k < i, ascending), and open pairs
+// add nothing; with local indices ordered as the global ids, every owned particle meets exactly its
+// global partners in exactly that order, with inputs that are the owners' values (the ghosts are
+// refreshed after every step). Reductions of observables run on rank 0 over the gathered particles in
+// global-id order (tms/distributed/gathered_system.hpp): the one-rank code over the one-rank data.
+//
+// One step: (when some particle moved half the skin since the last decomposition) migration: new
+// balanced slabs, every particle sent to its new owner and to the ranks that hold it as a ghost, each
+// live contact's state sent with its pair (keyed by the two global ids), and each rank's Simulation
+// rebuilt from those as from a checkpoint; then the local step; then the ghost refresh
+// (tms/distributed/ghost_exchange.hpp); then one reduction (did a rank fail, must the list be rebuilt).
+// Every guard_interval steps the guard and the heat step limit, reduced over the ranks.
+//
+// Not distributed yet (refused at compile time): walls (their reports and punches need global sums)
+// and heat on its own clock (tms::HeatSubsteps: the ghosts' temperatures would have to be refreshed
+// between sub-steps). Host backends only for now: the ghost refresh packs on the backend, but the
+// gathers read the particle arrays from the host (a CUDA rank would stage them).
+#pragma once
+
+#include <algorithm>
+#include <climits>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "tms/core/checkpoint.hpp"
+#include "tms/core/diagnostics.hpp"
+#include "tms/core/guard.hpp"
+#include "tms/core/particles.hpp"
+#include "tms/core/simulation.hpp"
+#include "tms/core/simulation_config.hpp"
+#include "tms/distributed/communicator.hpp"
+#include "tms/distributed/gathered_system.hpp"
+#include "tms/distributed/ghost_exchange.hpp"
+#include "tms/distributed/particle_records.hpp"
+#include "tms/distributed/slab_decomposition.hpp"
+
+namespace tms::distributed {
+
+struct DistributedOptions {
+  int axis = -1;  // the slabs' axis (0: x, 1: y, 2: z); -1: the longest extent of the starting sample
+};
+
+// What the decomposition has done (this rank's part).
+struct DistributionStats {
+  std::size_t redistributions = 0;       // decompositions made, the first included
+  std::size_t arrived = 0;               // particles this rank took over from another rank, in all
+  std::size_t owned = 0, ghosts = 0;     // now
+  std::size_t ghost_bytes_per_step = 0;  // what one ghost refresh sends from this rank [B]
+};
+
+template <class B, class... Policies>
+class DistributedSimulation {
+ public:
+  using simulation_type = Simulation<B, Policies...>;
+  using state_type = typename simulation_type::state_type;
+  using law_table_type = typename simulation_type::law_table_type;
+  using heat_params = typename simulation_type::heat_type::Params;
+  using storage_type = typename simulation_type::storage_type;
+  using physics_type = typename simulation_type::physics_type;
+  using constants_type = typename simulation_type::constants_type;
+  using gathered_type = GatheredSystem<B, storage_type, constants_type>;
+  using records = ParticleRecords<storage_type>;
+  using packet = ContactPacket<state_type>;
+  static_assert(!simulation_type::has_walls, "tms::distributed: walls are not distributed yet (their reports and "
+                                             "punches need sums over every rank); run them on one rank");
+  static_assert(!simulation_type::heat_substepped,
+                "tms::distributed: heat on its own clock (tms::HeatSubsteps) would need the ghosts' temperatures "
+                "refreshed between sub-steps, which this layer does not do yet: use tms::HeatInPairPass");
+
+  // particles: the whole sample on rank 0 (what other ranks pass is not read). Collective.
+  DistributedSimulation(Communicator comm, B backend, const ParticleSet& particles, law_table_type law,
+                        heat_params heat = {}, SimulationConfig config = {}, DistributedOptions options = {})
+      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)) {
+    start(particles, {}, options, /*at_start=*/true);
+  }
+  // Resumes a checkpoint (on rank 0) taken on any number of ranks (checkpoint(), or a one-rank
+  // Simulation's). Collective.
+  DistributedSimulation(Communicator comm, B backend, const Checkpoint<state_type>& cp, law_table_type law,
+                        heat_params heat = {}, SimulationConfig config = {}, DistributedOptions options = {})
+      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)) {
+    time_ = comm_.broadcast_value(cp.time);
+    steps_ = comm_.broadcast_value(cp.steps);
+    start(cp.particles, cp.contacts, options, /*at_start=*/false);
+  }
+
+  // ---- running (collective) ----------------------------------------------------------------------
+  void step() {
+    if (rebuild_due_) redistribute();
+    std::exception_ptr error;
+    try {
+      local_->step();
+    } catch (...) {
+      error = std::current_exception();
+    }
+    ghosts_.refresh(comm_, backend_, local_->arrays().view());
+    int due = 0;
+    if constexpr (simulation_type::integrator_type::moves_particles)
+      if (!error) due = local_->neighbor_list().needs_rebuild(backend_, raw(local_->arrays().position), local_->size());
+    rebuild_due_ = settle(error, due);
+    time_ = local_->time();
+    steps_ = local_->step_count();
+    if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
+  }
+  void run(std::size_t steps) {
+    for (std::size_t k = 0; k < steps; ++k) step();
+  }
+  // New balanced slabs now, particles and contacts moved to them (step() does this when the
+  // neighbour list must be rebuilt). Collective.
+  void redistribute() {
+    const ParticleSet here = local_->particles();
+    std::vector<std::size_t> mine;
+    for (std::size_t k = 0; k < ids_.size(); ++k)
+      if (owned_[k]) mine.push_back(k);
+    distribute(here, mine, ids_, owned_contacts(), /*at_start=*/false);
+  }
+
+  // The same on every rank (as tms::Simulation's).
+  void set_environment_temperature(double T_env) {
+    environment_ = nullptr;
+    fixed_environment_ = T_env;
+    local_->set_environment_temperature(T_env);
+  }
+  void set_environment(std::function<double(double)> T_env_of_time) {
+    environment_ = std::move(T_env_of_time);
+    fixed_environment_.reset();
+    local_->set_environment(environment_);
+  }
+
+  // ---- state -----------------------------------------------------------------------------------
+  double time() const { return time_; }
+  std::size_t step_count() const { return steps_; }
+  std::size_t size() const { return total_; }  // every rank's particles
+  const SimulationConfig& config() const { return config_; }
+  const Communicator& communicator() const { return comm_; }
+  const SlabDecomposition& decomposition() const { return decomposition_; }
+  const DistributionStats& stats() const { return stats_; }
+  // This rank's Simulation (owned particles and ghosts, local index k is global id global_ids()[k]).
+  const simulation_type& local() const { return *local_; }
+  const std::vector<long long>& global_ids() const { return ids_; }
+  const std::vector<unsigned char>& owned() const { return owned_; }
+  double ghost_width() const { return width_; }  // [m]
+
+  // ---- the whole system on rank 0 (collective; empty or nothing elsewhere) ----------------------
+  // Every particle's every field in global-id order, for observers (tms/distributed/gathered_system.hpp).
+  std::optional<gathered_type> gather() const {
+    auto arrays = gather_arrays<B, storage_type>(comm_, backend_, local_->arrays().view(), ids_, owned_, total_);
+    if (!comm_.root()) return std::nullopt;
+    return gathered_type(backend_, std::move(arrays), local_->constants());
+  }
+  ParticleSet particles() const {
+    const auto g = gather();
+    return g ? g->particles() : ParticleSet{};
+  }
+  // What a one-rank Simulation's checkpoint() holds, bit for bit.
+  Checkpoint<state_type> checkpoint() const {
+    Checkpoint<state_type> cp;
+    cp.particles = particles();
+    std::vector<packet> all = comm_.gather(owned_contacts());
+    std::sort(all.begin(), all.end(), [](const packet& a, const packet& b) {
+      return a.first != b.first ? a.first < b.first : a.second < b.second;
+    });
+    for (const packet& c : all)
+      cp.contacts.push_back({static_cast<int>(c.first), static_cast<int>(c.second), c.overlap, true, c.state});
+    cp.time = time_;
+    cp.steps = steps_;
+    return cp;
+  }
+
+  // ---- diagnostics: the one-rank reductions on rank 0, the result on every rank (collective) -----
+  double kinetic_energy() const {
+    return on_root([](const gathered_type& g) { return tms::kinetic_energy(g.backend(), g.arrays().view()); });
+  }
+  Vec3 linear_momentum() const {
+    return on_root([](const gathered_type& g) { return tms::linear_momentum(g.backend(), g.arrays().view()); });
+  }
+  Vec3 angular_momentum() const {
+    return on_root([](const gathered_type& g) { return tms::angular_momentum(g.backend(), g.arrays().view()); });
+  }
+  double total_heat_content() const {
+    return on_root([](const gathered_type& g) {
+      return tms::total_heat_content<physics_type>(g.backend(), g.arrays().view(), g.constants());
+    });
+  }
+  // f(gathered system) on rank 0, its (trivially copyable) result broadcast to every rank.
+  template <class F>
+  auto on_root(F&& f) const {
+    using R = decltype(f(std::declval<const gathered_type&>()));
+    const auto g = gather();
+    R value{};
+    if (g) value = f(*g);
+    return comm_.broadcast_value(value);
+  }
+
+  // The guard and the heat step limit (tms::Simulation::guard) over every rank: the same exception,
+  // with the same global particle named, on every rank.
+  void guard() {
+    if constexpr (physics_type::heat_checked)
+      if (config_.check_heat_stability) check_heat_step();
+    const double worst = comm_.max(largest_step_displacement(backend_, local_->arrays().view(), config_.time_step));
+    if (worst <= config_.max_step_displacement) return;
+    std::vector<double> flat;
+    const ParticleSet all = particles();
+    for (std::size_t k = 0; k < all.size(); ++k) records::append(flat, static_cast<long long>(k), all, k);
+    comm_.broadcast(flat);
+    std::vector<long long> ids;
+    report_instability(records::read(flat, ids), config_.time_step, config_.max_step_displacement, steps_, time_);
+  }
+  void check_heat_step() { local_->check_heat_step(comm_.min(local_->max_stable_heat_step())); }
+
+ private:
+  void start(const ParticleSet& given, const std::vector<ContactRecord<state_type>>& contacts, DistributedOptions options,
+             bool at_start) {
+    ParticleSet p = comm_.root() ? given : ParticleSet{};
+    p.complete();
+    total_ = comm_.broadcast_value(p.size());
+    settle(attempt([&] {  // named by global id here (a rank's Simulation would name its local index)
+      for (std::size_t k = 0; k < p.size(); ++k)
+        if (!(p.radius[k] > 0) || !std::isfinite(p.radius[k]))
+          throw std::invalid_argument("tms::distributed: particle " + std::to_string(k) + " has radius " +
+                                      std::to_string(p.radius[k]) + " m; radii must be finite and > 0");
+    }), 0);
+    double rmax = 0;
+    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      rmax = std::max(rmax, p.radius[k]);
+      const Vec3 x = p.position[k];
+      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+    }
+    rmax = comm_.broadcast_value(rmax);
+    validate(config_, rmax);
+    skin_ = config_.skin > 0 ? config_.skin : 0.25 * rmax;
+    if (options.axis < -1 || options.axis > 2)
+      throw std::invalid_argument("tms::distributed::DistributedOptions: axis = " + std::to_string(options.axis) +
+                                  "; allowed: 0 (x), 1 (y), 2 (z) or -1 (the longest extent)");
+    const Vec3 extent = hi - lo;
+    const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
+    axis_ = comm_.broadcast_value(options.axis >= 0 ? options.axis : longest);
+    // The reach of the laws as the Simulation computes it (a Simulation of no particles).
+    const simulation_type probe(backend_, ParticleSet{}, law_, heat_, local_config(0.0));
+    width_ = (2.0 * rmax + probe.interaction_reach() + skin_) * (1.0 + 1e-9);
+    std::vector<std::size_t> mine(p.size());
+    std::vector<long long> ids(p.size());
+    for (std::size_t k = 0; k < p.size(); ++k) mine[k] = k, ids[k] = static_cast<long long>(k);
+    std::vector<packet> packets;
+    for (const auto& c : contacts)
+      if (c.active) packets.push_back({c.i, c.j, c.overlap, c.state});
+    distribute(p, mine, ids, packets, at_start);
+  }
+
+  // The local Simulation's settings: no guard or heat check of its own (this class runs them over
+  // every rank); the global skin, or the largest the local particles allow (a smaller local skin
+  // rebuilds more often, and so redistributes sooner: still correct, the same bits).
+  SimulationConfig local_config(double local_rmax) const {
+    SimulationConfig c = config_;
+    c.guard_interval = 0;
+    c.check_heat_stability = false;
+    c.skin = local_rmax > 0 ? std::min(skin_, 2.0 * local_rmax) : skin_;
+    return c;
+  }
+
+  // The live contacts whose first particle this rank owns (each live pair once over the ranks).
+  std::vector<packet> owned_contacts() const {
+    std::vector<packet> out;
+    for (const auto& c : local_->contacts())
+      if (c.active && owned_[c.i]) out.push_back({ids_[c.i], ids_[c.j], c.overlap, c.state});
+    return out;
+  }
+
+  // Sends particles `mine` of `source` (global ids `ids`, ascending) and the contacts (whose first
+  // particles are among them) to their new holders and rebuilds this rank's Simulation. Collective.
+  void distribute(const ParticleSet& source, const std::vector<std::size_t>& mine, const std::vector<long long>& ids,
+                  const std::vector<packet>& contacts, bool at_start) {
+    std::vector<double> axis_values;
+    for (std::size_t k : mine) axis_values.push_back(along(source.position[k], axis_));
+    decomposition_ = SlabDecomposition::balanced(comm_, axis_, axis_values, width_);
+    const int ranks = comm_.size(), me = comm_.rank();
+    std::vector<std::vector<double>> to(ranks);
+    std::vector<std::vector<packet>> contacts_to(ranks);
+    int first = 0, last = 0;
+    for (std::size_t k : mine) {
+      decomposition_.holders(along(source.position[k], axis_), first, last);
+      for (int r = first; r < last; ++r) records::append(to[r], ids[k], source, k);
+    }
+    for (const packet& c : contacts) {  // to every holder of its first particle; kept where both are
+      const auto at = std::lower_bound(ids.begin(), ids.end(), c.first) - ids.begin();
+      if (at == static_cast<std::ptrdiff_t>(ids.size()) || ids[static_cast<std::size_t>(at)] != c.first) continue;
+      decomposition_.holders(along(source.position[static_cast<std::size_t>(at)], axis_), first, last);
+      for (int r = first; r < last; ++r) contacts_to[r].push_back(c);
+    }
+    std::vector<std::size_t> from;
+    const std::vector<double> arrived = comm_.exchange(to, &from);
+    const std::vector<packet> contacts_here = comm_.exchange(contacts_to);
+    for (int r = 0; r < ranks; ++r)
+      for (std::size_t q = from[r]; r != me && q < from[r + 1]; q += records::width)
+        stats_.arrived += decomposition_.owner(along(Vec3{arrived[q + 1], arrived[q + 2], arrived[q + 3]}, axis_)) == me;
+
+    ParticleSet local = records::read(arrived, ids_);
+    owned_.assign(ids_.size(), 0);
+    double local_rmax = 0;
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      owned_[k] = decomposition_.owner(along(local.position[k], axis_)) == me;
+      local_rmax = std::max(local_rmax, local.radius[k]);
+    }
+    Checkpoint<state_type> cp;
+    cp.time = time_;
+    cp.steps = steps_;
+    for (const packet& c : contacts_here) {
+      const int i = local_index(c.first), j = local_index(c.second);
+      if (i >= 0 && j >= 0) cp.contacts.push_back({i, j, c.overlap, true, c.state});
+    }
+    cp.particles = std::move(local);
+    settle(attempt([&] {
+      if (at_start) local_ = std::make_unique<simulation_type>(backend_, cp.particles, law_, heat_, local_config(local_rmax));
+      else local_ = std::make_unique<simulation_type>(backend_, cp, law_, heat_, local_config(local_rmax));
+    }), 0);
+    if (environment_) local_->set_environment(environment_);
+    else if (fixed_environment_) local_->set_environment_temperature(*fixed_environment_);
+    plan_ghosts();
+    rebuild_due_ = false;
+    ++stats_.redistributions;
+    if constexpr (physics_type::heat_checked)
+      if (config_.check_heat_stability) check_heat_step();
+  }
+
+  void plan_ghosts() {
+    const int ranks = comm_.size(), me = comm_.rank();
+    std::vector<std::vector<int>> send(ranks), receive(ranks);
+    const std::vector<Vec3> x = to_host(backend_, local_->arrays().position);
+    int first = 0, last = 0;
+    stats_.owned = stats_.ghosts = 0;
+    for (std::size_t k = 0; k < ids_.size(); ++k) {
+      const double a = along(x[k], axis_);
+      if (owned_[k]) {
+        ++stats_.owned;
+        decomposition_.holders(a, first, last);
+        for (int r = first; r < last; ++r)
+          if (r != me) send[r].push_back(static_cast<int>(k));
+      } else {
+        ++stats_.ghosts;
+        receive[decomposition_.owner(a)].push_back(static_cast<int>(k));
+      }
+    }
+    ghosts_.plan(backend_, send, receive);
+    stats_.ghost_bytes_per_step = ghosts_.bytes_per_refresh();
+  }
+
+  int local_index(long long id) const {
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
+    return it != ids_.end() && *it == id ? static_cast<int>(it - ids_.begin()) : -1;
+  }
+
+  template <class F>
+  static std::exception_ptr attempt(F&& f) {
+    try {
+      f();
+    } catch (...) {
+      return std::current_exception();
+    }
+    return nullptr;
+  }
+  // One reduction: did any rank fail (then every rank throws: the failing ones their own exception,
+  // the others RemoteError with the lowest failing rank's message), and the largest of the flags.
+  int settle(std::exception_ptr error, int flag) const {
+    const std::vector<int> r = comm_.max(std::vector<int>{error ? comm_.size() - comm_.rank() : 0, flag});
+    if (r[0] == 0) return r[1];
+    const int failed = comm_.size() - r[0];
+    std::string message;
+    if (comm_.rank() == failed) {
+      try {
+        std::rethrow_exception(error);
+      } catch (const std::exception& e) {
+        message = e.what();
+      } catch (...) {
+        message = "an exception that is not a std::exception";
+      }
+    }
+    message = comm_.broadcast(message, failed);
+    if (error) std::rethrow_exception(error);
+    throw RemoteError("tms::distributed: rank " + std::to_string(failed) + " stopped: " + message);
+  }
+
+  Communicator comm_;
+  B backend_;
+  law_table_type law_;
+  heat_params heat_;
+  SimulationConfig config_;
+  std::unique_ptr<simulation_type> local_;
+  GhostExchange<B, storage_type> ghosts_;
+  SlabDecomposition decomposition_;
+  DistributionStats stats_;
+  std::vector<long long> ids_;       // local index -> global id, ascending
+  std::vector<unsigned char> owned_;  // local index -> owned by this rank
+  std::function<double(double)> environment_;
+  std::optional<double> fixed_environment_;
+  std::size_t total_ = 0, steps_ = 0;
+  double time_ = 0, skin_ = 0, width_ = 0;
+  int axis_ = 0;
+  bool rebuild_due_ = false;
+};
+
+}  // namespace tms::distributed

@@ -1,0 +1,117 @@
+// tms/distributed/ghost_exchange.hpp: the ghost refresh. After every step each rank sends the new
+// state of its owned particles that other ranks hold as ghosts, and overwrites its own ghosts with
+// what their owners send, so that the next step's pairs read on every rank exactly the values the
+// owner computed. Refreshed: what a step writes and the next step reads (position, velocity, spin,
+// temperature, conductivity) and every user field of the storage; 88 B per ghost without user fields.
+//
+// The plan (who sends which local particles to whom) is made at each redistribution: both sides list
+// the particles in global-id order, so the n-th value sent is the n-th ghost received. Packing and
+// unpacking are backend loops into a backend buffer, staged through the host for MPI.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "tms/concepts.hpp"
+#include "tms/config.hpp"
+#include "tms/core/fields.hpp"
+#include "tms/core/particle_arrays.hpp"
+#include "tms/distributed/communicator.hpp"
+#include "tms/distributed/particle_records.hpp"
+
+namespace tms::distributed {
+
+// Packs and unpacks the fields of List of one particle of a view as doubles.
+template <class List>
+struct FieldPacker;
+template <class... F>
+struct FieldPacker<FieldList<F...>> {
+  static constexpr std::size_t width = record_width_v<FieldList<F...>>;
+  template <class View>
+  static TMS_HD TMS_INLINE void pack(const View& p, int i, double* out) {
+    std::size_t c = 0;
+    ((put_components(static_cast<typename F::value_type>(p.template get<F>()[i]), out + c),
+      c += components_v<typename F::value_type>),
+     ...);
+  }
+  template <class View>
+  static TMS_HD TMS_INLINE void unpack(const View& p, int i, const double* in) {
+    std::size_t c = 0;
+    ((p.template get<F>()[i] = get_components<typename F::value_type>(in + c), c += components_v<typename F::value_type>), ...);
+  }
+};
+
+// The fields a ghost refresh carries for a storage policy.
+template <class Storage>
+using ghost_fields_t = concat_fields_t<FieldList<field::Position, field::Velocity, field::AngularVelocity,
+                                                 field::Temperature, field::Conductivity>,
+                                       typename Storage::extra_fields>;
+
+template <class B, class Storage>
+class GhostExchange {
+ public:
+  using packer = FieldPacker<ghost_fields_t<Storage>>;
+  static constexpr std::size_t width = packer::width;
+  template <class T>
+  using vec = typename B::template vector<T>;
+
+  // send[r]: the local indices (owned, in id order) whose state rank r needs; receive[r]: the local
+  // indices of the ghosts rank r owns (in id order). Both have one list per rank.
+  void plan(const B& backend, const std::vector<std::vector<int>>& send, const std::vector<std::vector<int>>& receive) {
+    peers_.clear();
+    send_offset_.assign(1, 0);
+    receive_offset_.assign(1, 0);
+    std::vector<int> send_index, receive_index;
+    for (std::size_t r = 0; r < send.size(); ++r) {
+      if (send[r].empty() && receive[r].empty()) continue;
+      peers_.push_back(static_cast<int>(r));
+      send_index.insert(send_index.end(), send[r].begin(), send[r].end());
+      receive_index.insert(receive_index.end(), receive[r].begin(), receive[r].end());
+      send_offset_.push_back(send_index.size());
+      receive_offset_.push_back(receive_index.size());
+    }
+    from_host(backend, send_index, send_index_);
+    from_host(backend, receive_index, receive_index_);
+    send_buffer_.resize(send_index.size() * width);
+    receive_buffer_.resize(receive_index.size() * width);
+    send_scaled_ = scaled(send_offset_);
+    receive_scaled_ = scaled(receive_offset_);
+  }
+
+  // Sends the owned particles' state and overwrites the ghosts with their owners'. Collective over the
+  // peers of the plan.
+  template <class View>
+  void refresh(const Communicator& comm, const B& backend, const View& p) {
+    const int* si = raw(send_index_);
+    const int* ri = raw(receive_index_);
+    double* sb = raw(send_buffer_);
+    double* rb = raw(receive_buffer_);
+    parallel_for(backend, send_index_.size(), TMS_LAMBDA(std::size_t s) { packer::pack(p, si[s], sb + s * width); });
+    host_send_ = to_host(backend, send_buffer_);
+    host_receive_.resize(receive_buffer_.size());
+    comm.neighbour_exchange(peers_, host_send_.data(), send_scaled_, host_receive_.data(), receive_scaled_);
+    from_host(backend, host_receive_, receive_buffer_);
+    rb = raw(receive_buffer_);
+    parallel_for(backend, receive_index_.size(), TMS_LAMBDA(std::size_t s) { packer::unpack(p, ri[s], rb + s * width); });
+  }
+
+  const std::vector<int>& peers() const { return peers_; }
+  std::size_t ghosts() const { return receive_index_.size(); }
+  std::size_t sent() const { return send_index_.size(); }
+  // Bytes one refresh sends from this rank.
+  std::size_t bytes_per_refresh() const { return send_index_.size() * width * sizeof(double); }
+
+ private:
+  static std::vector<std::size_t> scaled(const std::vector<std::size_t>& offsets) {
+    std::vector<std::size_t> out(offsets);
+    for (auto& o : out) o *= width;
+    return out;
+  }
+  std::vector<int> peers_;
+  std::vector<std::size_t> send_offset_, receive_offset_, send_scaled_, receive_scaled_;
+  vec<int> send_index_, receive_index_;
+  vec<double> send_buffer_, receive_buffer_;
+  std::vector<double> host_send_, host_receive_;
+};
+
+}  // namespace tms::distributed

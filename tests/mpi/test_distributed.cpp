@@ -1,0 +1,315 @@
+// The distributed layer (tms/distributed/) under mpirun with any number of ranks (ctest runs it with
+// 1, 2, 3 and 4): every result is compared bit for bit with a plain one-rank tms::Simulation that each
+// rank also runs. Every rank runs every case in the same order (the cases are collective); the checks
+// are made on rank 0 after the gathers, so a failing check never leaves a rank waiting in a collective.
+#define DOCTEST_CONFIG_IMPLEMENT
+#include <doctest/doctest.h>
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include <tms/backend/openmp.hpp>
+#include <tms/distributed/distributed_simulation.hpp>
+#include <tms/tms.hpp>
+
+#include "support/clouds.hpp"
+
+namespace {
+
+using tms::distributed::Communicator;
+using tms::distributed::DistributedSimulation;
+
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+template <class T>
+bool same_bits(const T& a, const T& b) {
+  return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+// Every state field of two particle sets, bit for bit.
+bool same_particles(const tms::ParticleSet& a, const tms::ParticleSet& b) {
+  return same_bits(a.position, b.position) && same_bits(a.velocity, b.velocity) &&
+         same_bits(a.angular_velocity, b.angular_velocity) && same_bits(a.temperature, b.temperature) &&
+         same_bits(a.radius, b.radius) && same_bits(a.flags, b.flags) && same_bits(a.material, b.material);
+}
+
+// Contact states member by member (a TmsContact state has padding after its regime byte, which a
+// copy need not keep).
+bool same_state(const tms::HertzMindlin::State& a, const tms::HertzMindlin::State& b) {
+  return same_bits(a.plastic_overlap, b.plastic_overlap) && same_bits(a.tangential_spring, b.tangential_spring);
+}
+bool same_state(const tms::TmsContact<>::State& a, const tms::TmsContact<>::State& b) {
+  return same_state(a.elastic, b.elastic) && a.regime == b.regime;
+}
+
+// Where two checkpoints' clocks, particles or contacts (pairs, overlaps and the laws' states) first
+// differ in a bit; empty when they are the same.
+template <class State>
+std::string checkpoint_difference(const tms::Checkpoint<State>& a, const tms::Checkpoint<State>& b) {
+  if (!same_particles(a.particles, b.particles)) return "particles differ";
+  if (a.steps != b.steps || !same_bits(a.time, b.time)) return "clocks differ";
+  if (a.contacts.size() != b.contacts.size())
+    return std::to_string(a.contacts.size()) + " against " + std::to_string(b.contacts.size()) + " contacts";
+  for (std::size_t k = 0; k < a.contacts.size(); ++k) {
+    const auto &x = a.contacts[k], &y = b.contacts[k];
+    if (x.i != y.i || x.j != y.j || x.active != y.active) return "contact " + std::to_string(k) + ": another pair";
+    if (!same_bits(x.overlap, y.overlap)) return "contact " + std::to_string(k) + ": overlap";
+    if (!same_state(x.state, y.state)) return "contact " + std::to_string(k) + ": state";
+  }
+  return {};
+}
+
+// Which rank owns each global id (on rank 0; empty elsewhere).
+template <class D>
+std::vector<int> owners(const D& d) {
+  std::vector<long long> mine;
+  for (std::size_t k = 0; k < d.global_ids().size(); ++k)
+    if (d.owned()[k]) mine.push_back(d.global_ids()[k] * 64 + d.communicator().rank());
+  const std::vector<long long> all = d.communicator().gather(mine);
+  std::vector<int> out(d.communicator().root() ? d.size() : 0, -1);
+  for (long long v : all) out[static_cast<std::size_t>(v / 64)] = static_cast<int>(v % 64);
+  return out;
+}
+
+// The directed pairs (owned particle, listed partner) of every rank, as global ids (on rank 0).
+template <class D>
+std::set<std::pair<long long, long long>> listed_partners(const D& d) {
+  const auto& list = d.local().neighbor_list();
+  const auto first = tms::to_host(d.local().backend(), list.first()), second = tms::to_host(d.local().backend(), list.second());
+  std::vector<long long> mine;
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const long long a = d.global_ids()[first[k]], b = d.global_ids()[second[k]];
+    if (d.owned()[first[k]]) mine.push_back(a), mine.push_back(b);
+    if (d.owned()[second[k]]) mine.push_back(b), mine.push_back(a);
+  }
+  const std::vector<long long> all = d.communicator().gather(mine);
+  std::set<std::pair<long long, long long>> out;
+  for (std::size_t k = 0; k + 1 < all.size(); k += 2) out.insert({all[k], all[k + 1]});
+  return out;
+}
+
+// The same pairs found by testing every pair, with the list's own cut R_i + R_j + reach + skin.
+std::set<std::pair<long long, long long>> brute_force_partners(const tms::ParticleSet& p, double reach, double skin) {
+  std::set<std::pair<long long, long long>> out;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      const double cut = p.radius[i] + p.radius[j] + reach + skin;
+      if (tms::norm2(p.position[j] - p.position[i]) < cut * cut)
+        out.insert({static_cast<long long>(i), static_cast<long long>(j)}), out.insert({static_cast<long long>(j), static_cast<long long>(i)});
+    }
+  return out;
+}
+
+using Cloud = tms::Simulation<tms::OpenMP, tms::HertzMindlin>;
+using DistributedCloud = DistributedSimulation<tms::OpenMP, tms::HertzMindlin>;
+
+tms::SimulationConfig cloud_config() {
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 2e-7;
+  cfg.skin = 0.1e-4;  // a tenth of the radius: a rebuild, and so a migration, every few tens of steps
+  return cfg;
+}
+const tms::HertzMindlin::Params cloud_law = tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5);
+
+}  // namespace
+
+TEST_CASE("Distributed: a colliding cloud that migrates across every slab boundary gives the one-rank bits") {
+  const Communicator world;
+  // A cloud whose particles also fall toward its centre (up to 2 m/s at the edge): it collides and
+  // packs, and the particles' order along the slab axis is shuffled.
+  tms::ParticleSet ps = tms_test::random_cloud(600, 1e-4, 7, 0.45);
+  tms::Vec3 centre{};
+  for (const tms::Vec3& x : ps.position) centre += (1.0 / static_cast<double>(ps.size())) * x;
+  const double half_width = std::cbrt(600 * 4.0 / 3.0 * 3.14159 * 1e-12 / 0.45) / 2;
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] -= (2.0 / half_width) * (ps.position[i] - centre);
+  Cloud one(tms::OpenMP{}, ps, cloud_law, {}, cloud_config());
+  DistributedCloud many(world, tms::OpenMP{}, ps, cloud_law, {}, cloud_config(), {/*axis=*/0});
+  const std::vector<int> start = owners(many);
+  std::size_t most_contacts = 0;
+  for (int chunk = 0; chunk < 4; ++chunk) {
+    one.run(500);
+    many.run(500);
+    const auto cp = many.checkpoint();
+    const double energy = many.kinetic_energy();
+    const tms::Vec3 momentum = many.linear_momentum();
+    if (world.root()) {
+      CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
+      CHECK(same_bits(energy, one.kinetic_energy()));
+      CHECK(same_bits(momentum, one.linear_momentum()));
+      most_contacts = std::max(most_contacts, cp.contacts.size());
+    }
+  }
+  const std::vector<int> end = owners(many);
+  const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
+  const long long arrived = world.sum(static_cast<long long>(many.stats().arrived));
+  if (world.root()) {
+    MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions, " << arrived
+                         << " particles changed owner, at most " << most_contacts << " live contacts");
+    CHECK(most_contacts > 200);  // a colliding cloud: the contacts' tangential springs travel with their pairs
+    CHECK(redistributions / world.size() > 20);
+    // Particles crossed every boundary (from a slab at or below it to one above, or back).
+    for (int b = 0; b + 1 < world.size(); ++b) {
+      std::size_t crossed = 0;
+      for (std::size_t g = 0; g < start.size(); ++g) crossed += (start[g] <= b) != (end[g] <= b);
+      CHECK_MESSAGE(crossed > 0, "no particle crossed the boundary between ranks " << b << " and " << b + 1);
+    }
+    if (world.size() > 1) CHECK(arrived > 0);
+  }
+}
+
+TEST_CASE("Distributed: the ghosts and the distributed neighbour list equal a brute-force pair list") {
+  const Communicator world;
+  const tms::ParticleSet ps = tms_test::random_cloud(400, 1e-4, 11, 0.35);
+  DistributedCloud many(world, tms::OpenMP{}, ps, cloud_law, {}, cloud_config());
+  for (int round = 0; round < 2; ++round) {
+    // Right after a decomposition the list is built at the current positions.
+    const auto listed = listed_partners(many);
+    const tms::ParticleSet now = many.particles();
+    if (world.root()) {
+      const auto expected = brute_force_partners(now, many.local().interaction_reach(), many.config().skin);
+      CHECK(expected.size() > 100);
+      CHECK(listed == expected);  // every owned particle meets every partner on its own rank
+    }
+    many.run(300);
+    many.redistribute();
+  }
+  const long long ghosts = world.sum(static_cast<long long>(many.stats().ghosts));
+  if (world.root() && world.size() > 1) CHECK(ghosts > 0);
+}
+
+TEST_CASE("Distributed: a short TMS firing with conduction, radiation and convection gives the one-rank bits") {
+  const Communicator world;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
+  using Firing = tms::Simulation<tms::OpenMP, Law, Heat>;
+  const Law::Params law = Law::make();
+  const double T_min = law.selector.minimum_temperature;
+  // A small green body held across the regime switch (lower half elastic, upper half sintering).
+  tms::PackingSpec spec;
+  spec.packing_fraction = 0.58;
+  spec.container = tms::cylinder_for(500, spec.radius, spec.packing_fraction);
+  spec.seed = 3;
+  tms::ParticleSet ps = tms::generate_packing(tms::OpenMP{}, spec);
+  const tms::Cylinder body = tms::bounding_cylinder(ps);
+  tms::mark_outer_layer(ps, body, spec.radius);
+  ps.complete();
+  const double z_lo = body.centre.z - 0.5 * body.height;
+  for (std::size_t i = 0; i < ps.size(); ++i) ps.temperature[i] = T_min - 40.0 + 80.0 * (ps.position[i].z - z_lo) / body.height;
+  Heat::Params heat;
+  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // the paper's 22 um sample (MODEL.md 5)
+  heat.mechanism<tms::Radiation>().area_scaling = 1.1e-3;
+  heat.mechanism<tms::Convection>().area_scaling = 1.1e-3;
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  cfg.skin = 2e-12;  // far below the default: the sintering moves particles past half of it, so ranks migrate
+  double volume = 0, heat_weighted = 0;  // the starting volume-weighted mean temperature
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    const double v = ps.radius[i] * ps.radius[i] * ps.radius[i];
+    volume += v;
+    heat_weighted += v * ps.temperature[i];
+  }
+  Firing one(tms::OpenMP{}, ps, law, heat, cfg);
+  DistributedSimulation<tms::OpenMP, Law, Heat> many(world, tms::OpenMP{}, ps, law, heat, cfg);
+  const auto furnace = [T_min](double t) { return T_min + 200.0 * t; };  // a ramp from T_min [K]
+  one.set_environment(furnace);
+  many.set_environment(furnace);
+  one.run(300);
+  many.run(300);
+  const auto cp = many.checkpoint();
+  const double heat_content = many.total_heat_content();
+  const auto gathered = many.gather();
+  const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
+  if (world.root()) {
+    CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
+    CHECK(same_bits(heat_content, one.total_heat_content()));
+    // The observers' reductions over the gathered system: the one-rank bits.
+    const tms::TemperatureSums T = tms::temperature_sums(*gathered), T1 = tms::temperature_sums(one);
+    CHECK(same_bits(T.mean, T1.mean));
+    CHECK(same_bits(T.outer_mean, T1.outer_mean));
+    // The last step's outputs (heat flow, force) travel too.
+    CHECK(same_bits(tms::to_host(gathered->backend(), gathered->arrays().heat_flow), one.arrays().heat_flow));
+    CHECK(same_bits(tms::to_host(gathered->backend(), gathered->arrays().force), one.arrays().force));
+    const tms::RegimeCounts regimes = tms::count_regimes(one.contacts());
+    MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions; contacts "
+                         << regimes.elastic << " elastic, " << regimes.sintering + regimes.sintering_repulsion
+                         << " sintering; mean temperature " << T.mean << " K");
+    CHECK(regimes.elastic > 50);
+    CHECK(regimes.sintering + regimes.sintering_repulsion > 50);
+    CHECK(redistributions / world.size() > 1);
+    CHECK(T.mean > heat_weighted / volume + 1.0);  // the furnace heats the body
+  }
+}
+
+TEST_CASE("Distributed: a checkpoint restarts bit-identically on another number of ranks") {
+  const Communicator world;
+  const tms::ParticleSet ps = tms_test::random_cloud(400, 1e-4, 19, 0.35);
+  Cloud one(tms::OpenMP{}, ps, cloud_law, {}, cloud_config());
+  one.run(400);
+  const auto half_way = one.checkpoint();
+  one.run(400);
+  // A one-rank checkpoint continued on every rank of the world...
+  DistributedCloud resumed(world, tms::OpenMP{}, half_way, cloud_law, {}, cloud_config());
+  resumed.run(400);
+  const auto resumed_cp = resumed.checkpoint();
+  if (world.root()) CHECK(checkpoint_difference(resumed_cp, one.checkpoint()) == "");
+  // ... and a checkpoint taken on all ranks continued on one rank fewer.
+  DistributedCloud first(world, tms::OpenMP{}, ps, cloud_law, {}, cloud_config());
+  first.run(400);
+  const auto taken = first.checkpoint();
+  const int fewer = world.size() > 1 ? world.size() - 1 : 1;
+  MPI_Comm sub = MPI_COMM_NULL;
+  MPI_Comm_split(MPI_COMM_WORLD, world.rank() < fewer ? 0 : MPI_UNDEFINED, world.rank(), &sub);
+  if (sub != MPI_COMM_NULL) {
+    const Communicator part(sub);
+    DistributedCloud second(part, tms::OpenMP{}, taken, cloud_law, {}, cloud_config());
+    second.run(400);
+    const auto second_cp = second.checkpoint();
+    if (part.root()) {
+      CHECK(part.size() == fewer);
+      CHECK(checkpoint_difference(taken, half_way) == "");
+      CHECK(checkpoint_difference(second_cp, one.checkpoint()) == "");
+    }
+    MPI_Comm_free(&sub);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);
+}
+
+TEST_CASE("Distributed: bad input on one rank stops every rank with its message") {
+  const Communicator world;
+  tms::ParticleSet ps = tms_test::random_cloud(100, 1e-4, 23, 0.3);
+  ps.radius[57] = -1e-4;
+  bool thrown = false;
+  std::string message;
+  try {
+    DistributedCloud many(world, tms::OpenMP{}, ps, cloud_law, {}, cloud_config());
+  } catch (const std::exception& e) {
+    thrown = true;
+    message = e.what();
+  }
+  CHECK(thrown);  // on every rank: none is left waiting
+  CHECK(message.find("particle 57 has radius") != std::string::npos);
+}
+
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  doctest::Context context(argc, argv);
+  if (rank != 0) context.setOption("minimal", true);  // rank 0 reports; the others only their failures
+  const int failed = context.run();
+  int any = 0;
+  MPI_Allreduce(&failed, &any, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  MPI_Finalize();
+  return any;
+}
