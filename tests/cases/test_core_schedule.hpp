@@ -19,6 +19,7 @@
 #include <tms/tms.hpp>
 
 #include "cases/test_core_mechanics.hpp"  // tms_test::random_cloud
+#include "support/green_body.hpp"
 #include "tms/sample/outer_layer.hpp"
 #include "tms/sample/packing.hpp"
 #include "tms/thermal/conduction.hpp"
@@ -49,24 +50,7 @@ inline double difference(const tms::ParticleSet& a, const tms::ParticleSet& b) {
   return worst;
 }
 
-// A small green body (about 700 particles) held across the regime switch: the lower half is below
-// T_min (elastic contacts), the upper half above (sintering, implicit viscosity), the outer layer
-// flagged for radiation and convection.
-template <class B>
-tms::ParticleSet green_body_across_t_min(double T_min) {
-  tms::PackingSpec spec;
-  spec.packing_fraction = 0.58;  // loose enough to relax quickly in so small a container
-  spec.container = tms::cylinder_for(700, spec.radius, spec.packing_fraction);
-  spec.seed = 5;
-  tms::ParticleSet ps = tms::generate_packing(B{}, spec);
-  const tms::Cylinder c = tms::bounding_cylinder(ps);
-  tms::mark_outer_layer(ps, c, spec.radius);
-  ps.complete();
-  const double z_lo = c.centre.z - 0.5 * c.height;
-  for (std::size_t i = 0; i < ps.size(); ++i)
-    ps.temperature[i] = T_min - 40.0 + 80.0 * (ps.position[i].z - z_lo) / c.height;
-  return ps;
-}
+using tms_test::green_body_across_t_min;  // tests/support/green_body.hpp
 
 }  // namespace tms_test_schedule
 
@@ -109,10 +93,7 @@ TEST_CASE_TEMPLATE("Schedule: gather and fused steps agree on a TMS firing acros
   using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
   const Law::Params law = Law::make();
   const tms::ParticleSet ps = green_body_across_t_min<B>(law.selector.minimum_temperature);
-  Heat::Params heat;
-  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // the paper's 22 um sample (MODEL.md 5)
-  heat.mechanism<tms::Radiation>().area_scaling = 1.1e-3;
-  heat.mechanism<tms::Convection>().area_scaling = 1.1e-3;
+  const Heat::Params heat = tms_test::paper_sample_heat<Heat>();
   tms::SimulationConfig cfg;
   cfg.time_step = 1e-3;
   cfg.mass_scale = 1.8e19;

@@ -20,6 +20,7 @@
 #include <tms/tms.hpp>
 
 #include "support/clouds.hpp"
+#include "support/green_body.hpp"
 
 namespace {
 
@@ -194,21 +195,8 @@ TEST_CASE("Distributed: a short TMS firing with conduction, radiation and convec
   using Firing = tms::Simulation<tms::OpenMP, Law, Heat>;
   const Law::Params law = Law::make();
   const double T_min = law.selector.minimum_temperature;
-  // A small green body held across the regime switch (lower half elastic, upper half sintering).
-  tms::PackingSpec spec;
-  spec.packing_fraction = 0.58;
-  spec.container = tms::cylinder_for(500, spec.radius, spec.packing_fraction);
-  spec.seed = 3;
-  tms::ParticleSet ps = tms::generate_packing(tms::OpenMP{}, spec);
-  const tms::Cylinder body = tms::bounding_cylinder(ps);
-  tms::mark_outer_layer(ps, body, spec.radius);
-  ps.complete();
-  const double z_lo = body.centre.z - 0.5 * body.height;
-  for (std::size_t i = 0; i < ps.size(); ++i) ps.temperature[i] = T_min - 40.0 + 80.0 * (ps.position[i].z - z_lo) / body.height;
-  Heat::Params heat;
-  heat.mechanism<tms::Conduction>().length_scaling = 1.21e-6;  // the paper's 22 um sample (MODEL.md 5)
-  heat.mechanism<tms::Radiation>().area_scaling = 1.1e-3;
-  heat.mechanism<tms::Convection>().area_scaling = 1.1e-3;
+  const tms::ParticleSet ps = tms_test::green_body_across_t_min<tms::OpenMP>(T_min, 500, 3);
+  const Heat::Params heat = tms_test::paper_sample_heat<Heat>();
   tms::SimulationConfig cfg;
   cfg.time_step = 1e-3;
   cfg.mass_scale = 1.8e19;
