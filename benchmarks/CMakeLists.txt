@@ -15,7 +15,7 @@ tms_case_list("${TMS_BENCH_GENERATED_DIR}/tms_bench_cases.hpp" "${CMAKE_CURRENT_
 # tms_add_bench_driver(<target> <source> <backend targets>...)
 function(tms_add_bench_driver target source)
   add_executable(${target} ${source})
-  target_include_directories(${target} PRIVATE "${TMS_BENCH_GENERATED_DIR}")
+  target_include_directories(${target} PRIVATE "${TMS_BENCH_GENERATED_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
   target_link_libraries(${target} PRIVATE ${ARGN} tms::benchmark)
   target_compile_definitions(${target} PRIVATE "TMS_SHARED_DATA_DIR=\"${TMS_SHARED_DATA_DIR}\"")
   # Benchmarks are measured at -O3 whatever the build type (Release already is).
@@ -26,6 +26,9 @@ function(tms_add_bench_driver target source)
 endfunction()
 
 tms_add_bench_driver(tms_bench_openmp driver_openmp.cpp tms::openmp)
+if(TARGET tms::mpi)  # the distributed step's strong scaling, run under mpiexec (benchmarks/mpi)
+  tms_add_bench_driver(tms_bench_mpi mpi/bench_distributed.cpp tms::mpi tms::openmp)
+endif()
 if(TARGET tms::cuda)
   tms_add_bench_driver(tms_bench_cuda driver_cuda.cu tms::cuda tms::openmp)  # cases may compare with the host
 endif()

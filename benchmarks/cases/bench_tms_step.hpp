@@ -31,6 +31,7 @@
 #include <string>
 #include <type_traits>
 
+#include "support/temperature_ramp.hpp"
 #include "tms/benchmark/packed_bed.hpp"
 #include "tms/benchmark/timing.hpp"
 #include "tms/analysis/contact_sums.hpp"
@@ -105,11 +106,7 @@ void tms_step(benchmark::State& state) {
   }
   const typename Law::Params law = law_params<Law>();
   const double T_min = TmsLaw::make().selector.minimum_temperature;
-  double z_lo = bed.position[0].z, z_hi = z_lo;
-  for (const tms::Vec3& x : bed.position) z_lo = std::min(z_lo, x.z), z_hi = std::max(z_hi, x.z);
-  bed.complete();
-  for (std::size_t i = 0; i < bed.size(); ++i)
-    bed.temperature[i] = T_min - 30.0 + 60.0 * (bed.position[i].z - z_lo) / (z_hi - z_lo);
+  tms_bench::ramp_temperature(bed, T_min - 30.0, T_min + 30.0);
 
   typename Heat::Params heat;
   if constexpr (Heat::has_pair_mechanisms)
