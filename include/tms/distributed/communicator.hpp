@@ -9,6 +9,7 @@
 
 #include <cstddef>
 #include <cstring>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -164,5 +165,38 @@ class Communicator {
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
 };
+
+// Runs f on this rank; returns what it threw (nullptr: nothing).
+template <class F>
+std::exception_ptr attempt(F&& f) {
+  try {
+    f();
+  } catch (...) {
+    return std::current_exception();
+  }
+  return nullptr;
+}
+
+// One reduction after a part that may have failed on some ranks: if any rank failed, every rank throws
+// (the failing ones their own exception, the others RemoteError with the lowest failing rank's message);
+// otherwise returns the largest of the ranks' flags. Collective.
+inline int settle(const Communicator& comm, std::exception_ptr error, int flag) {
+  const std::vector<int> r = comm.max(std::vector<int>{error ? comm.size() - comm.rank() : 0, flag});
+  if (r[0] == 0) return r[1];
+  const int failed = comm.size() - r[0];
+  std::string message;
+  if (comm.rank() == failed) {
+    try {
+      std::rethrow_exception(error);
+    } catch (const std::exception& e) {
+      message = e.what();
+    } catch (...) {
+      message = "an exception that is not a std::exception";
+    }
+  }
+  message = comm.broadcast(message, failed);
+  if (error) std::rethrow_exception(error);
+  throw RemoteError("tms::distributed: rank " + std::to_string(failed) + " stopped: " + message);
+}
 
 }  // namespace tms::distributed

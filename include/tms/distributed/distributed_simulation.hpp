@@ -113,7 +113,7 @@ class DistributedSimulation {
     int due = 0;
     if constexpr (simulation_type::integrator_type::moves_particles)
       if (!error) due = local_->neighbor_list().needs_rebuild(backend_, raw(local_->arrays().position), local_->size());
-    rebuild_due_ = settle(error, due);
+    rebuild_due_ = settle(comm_, error, due);
     time_ = local_->time();
     steps_ = local_->step_count();
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -230,7 +230,7 @@ class DistributedSimulation {
     ParticleSet p = comm_.root() ? given : ParticleSet{};
     p.complete();
     total_ = comm_.broadcast_value(p.size());
-    settle(attempt([&] {  // named by global id here (a rank's Simulation would name its local index)
+    settle(comm_, attempt([&] {  // named by global id here (a rank's Simulation would name its local index)
       for (std::size_t k = 0; k < p.size(); ++k)
         if (!(p.radius[k] > 0) || !std::isfinite(p.radius[k]))
           throw std::invalid_argument("tms::distributed: particle " + std::to_string(k) + " has radius " +
@@ -327,7 +327,7 @@ class DistributedSimulation {
       if (i >= 0 && j >= 0) cp.contacts.push_back({i, j, c.overlap, true, c.state});
     }
     cp.particles = std::move(local);
-    settle(attempt([&] {
+    settle(comm_, attempt([&] {
       if (at_start) local_ = std::make_unique<simulation_type>(backend_, cp.particles, law_, heat_, local_config(local_rmax));
       else local_ = std::make_unique<simulation_type>(backend_, cp, law_, heat_, local_config(local_rmax));
     }), 0);
@@ -365,36 +365,6 @@ class DistributedSimulation {
   int local_index(long long id) const {
     const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
     return it != ids_.end() && *it == id ? static_cast<int>(it - ids_.begin()) : -1;
-  }
-
-  template <class F>
-  static std::exception_ptr attempt(F&& f) {
-    try {
-      f();
-    } catch (...) {
-      return std::current_exception();
-    }
-    return nullptr;
-  }
-  // One reduction: did any rank fail (then every rank throws: the failing ones their own exception,
-  // the others RemoteError with the lowest failing rank's message), and the largest of the flags.
-  int settle(std::exception_ptr error, int flag) const {
-    const std::vector<int> r = comm_.max(std::vector<int>{error ? comm_.size() - comm_.rank() : 0, flag});
-    if (r[0] == 0) return r[1];
-    const int failed = comm_.size() - r[0];
-    std::string message;
-    if (comm_.rank() == failed) {
-      try {
-        std::rethrow_exception(error);
-      } catch (const std::exception& e) {
-        message = e.what();
-      } catch (...) {
-        message = "an exception that is not a std::exception";
-      }
-    }
-    message = comm_.broadcast(message, failed);
-    if (error) std::rethrow_exception(error);
-    throw RemoteError("tms::distributed: rank " + std::to_string(failed) + " stopped: " + message);
   }
 
   Communicator comm_;
