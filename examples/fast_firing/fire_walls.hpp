@@ -29,11 +29,6 @@ using WallShapes = tms::Walls<tms::Plane, tms::Disc, tms::Rectangle, tms::Cylind
 using FireWallSet = tms::WallSet<tms::Plane, tms::Disc, tms::Rectangle, tms::CylinderWall>;
 inline constexpr int wall_material_slots = 2;  // law-table materials for the walls, after the two powders
 
-// "[[walls]] 2 (disc)": a wall as the scenario file numbers it, for messages.
-inline std::string wall_name(const tms::Scenario& sc, std::size_t k) {
-  return "[[walls]] " + std::to_string(k + 1) + " (" + sc.walls[k].shape + ")";
-}
-
 // A placed wall's offset from its scenario: a flat wall's shift along its unit normal, or a
 // cylinder's radius [m] (kept in the checkpoint, so that a resumed run has the walls it started with).
 // An outside cylinder placed "touching" around an axis that the body surrounds has no radius: a
@@ -58,7 +53,7 @@ inline std::vector<double> place_walls(const tms::Scenario& sc, const tms::Parti
         r = w.side == "inside" ? std::max(r, rho + body.radius[i]) : std::min(r, rho - body.radius[i]);
       }
       if (w.side == "outside" && !(r + depth > 0))
-        tms::detail::scenario_fail(where, wall_name(sc, k) + ": place = \"touching\" with side = \"outside\" fits a pin inside the "
+        tms::detail::scenario_fail(where, tms::detail::wall_label(sc, k) + ": place = \"touching\" with side = \"outside\" fits a pin inside the "
                                               "body's innermost particles, but the body surrounds its axis (a particle's surface reaches " +
                                               detail::g(-r) + " m beyond it): no radius > 0 fits; move point (the axis) "
                                               "off the body or into a hole of it, or give side = \"inside\"");
@@ -135,7 +130,7 @@ inline void check_walls_at_start(const tms::Scenario& sc, const FireWallSet& wal
   const double step = max_step_displacement * *std::min_element(body.radius.begin(), body.radius.end());  // [m]
   for (std::size_t k = 0; k < sc.walls.size(); ++k) {
     const tms::ScenarioWall& w = sc.walls[k];
-    auto fail = [&](const std::string& what) { tms::detail::scenario_fail(where, wall_name(sc, k) + ": " + what); };
+    auto fail = [&](const std::string& what) { tms::detail::scenario_fail(where, tms::detail::wall_label(sc, k) + ": " + what); };
     std::size_t behind = 0, worst = 0;
     double depth = 0;  // the worst particle's distance behind the surface [m]
     walls.visit(static_cast<int>(k), [&](const auto& wall) {

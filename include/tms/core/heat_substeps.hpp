@@ -121,7 +121,7 @@ class HeatSubstepper {
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
       const double q = heat_in(c, p, l, G, i, T, 1.0, true);
-      const double C = Physics::heat_capacity(c, p, i);  // the product substep() forms
+      const double C = Physics::heat_capacity(c, p, i);
       limits[i] = own_limit(C, conductance_sum(c, p, l, G, i));
       const double T_new = T + c.dt * q / C;  // eq. 11
       T_next[i] = T_new;
@@ -142,12 +142,11 @@ class HeatSubstepper {
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
       const double q = heat_in(c, p, l, G, i, T, n, first);
-      const int m = Physics::material_of(p, i);
-      const double T_new = T + h * q / (p.thermal_mass[i] * Heat::heat_capacity(c.heat, m, T));  // eq. 11
+      const double T_new = T + h * q / Physics::heat_capacity(c, p, i);  // eq. 11
       T_next[i] = T_new;
       const double mean_part = q / n;
       p.heat_flow[i] = first ? mean_part : static_cast<double>(p.heat_flow[i]) + mean_part;
-      if (last) p.conductivity[i] = Heat::conductivity(c.heat, m, T_new);
+      if (last) p.conductivity[i] = Heat::conductivity(c.heat, Physics::material_of(p, i), T_new);
     });
     particles.temperature.swap(temperature_next_);
   }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -107,6 +108,10 @@ inline std::string unused_wall_key(const ScenarioWall& w) {
   }
   return "";
 }
+// "[[walls]] 2 (disc)": wall k (from 0) as the scenario file numbers it, for messages.
+inline std::string wall_label(const Scenario& sc, std::size_t k) {
+  return "[[walls]] " + std::to_string(k + 1) + " (" + sc.walls[k].shape + ")";
+}
 inline double vector_norm(const std::vector<double>& v) { return v.size() == 3 ? std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) : 0.0; }
 }  // namespace detail
 
@@ -116,7 +121,7 @@ inline void validate_walls(const Scenario& sc, const std::string& where) {
   using detail::format_number;
   for (std::size_t k = 0; k < sc.walls.size(); ++k) {
     const ScenarioWall& w = sc.walls[k];
-    const std::string who = "[[walls]] " + std::to_string(k + 1) + " (" + w.shape + ")";
+    const std::string who = detail::wall_label(sc, k);
     auto fail = [&](const std::string& what) { detail::scenario_fail(where, who + ": " + what); };
     for (const auto& [key, v] : {std::pair{"point", &w.point}, std::pair{"normal", &w.normal}, std::pair{"axis", &w.axis},
                                  std::pair{"velocity", &w.velocity}})
@@ -137,7 +142,7 @@ inline void validate_walls(const Scenario& sc, const std::string& where) {
       if (!detail::is_flat_wall(w)) fail("motion = \"pressure\" needs a flat wall (plane, disc or rectangle): a punch presses along its face normal");
       if (!(w.pressure > 0)) fail("motion = \"pressure\" needs pressure > 0 Pa (pressure = " + format_number(w.pressure) + ")");
       if (w.shape == "plane" && !(w.area > 0)) fail("a pressure-controlled plane needs area > 0 m^2 (a plane has no area of its own)");
-      const double own = w.shape == "disc" ? 3.14159265358979323846 * w.radius * w.radius : w.length * w.width;
+      const double own = w.shape == "disc" ? std::numbers::pi * w.radius * w.radius : w.length * w.width;
       if (w.shape != "plane" && !(w.area > 0) && !(own > 0))
         fail("a punch's pressure needs an area > 0 m^2, and this " + w.shape + "'s own is " + format_number(own) +
              " m^2 (radius, or length times width, too small): give area, or a larger " + (w.shape == "disc" ? "radius" : "length and width"));
