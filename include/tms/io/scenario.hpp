@@ -358,11 +358,18 @@ inline std::string nearest_key(Scenario& s, std::string_view section, std::strin
   return best;
 }
 
+// A key as messages name it: "[section] key", or the bare key of a [[walls]] table (its location already
+// says "([[walls]] N)").
+inline std::string field_label(const ScenarioField& f) {
+  if (std::string_view(f.section) == "walls") return f.key;
+  return std::string("[") + f.section + "] " + f.key;
+}
+
 // Checks a number against the field's range; `where` names the file or --set.
 inline void check_range(const std::string& where, const ScenarioField& f, double v, const std::string& shown) {
   const bool ok = std::isfinite(v) && (f.min_open ? v > f.min : v >= f.min) && (f.max_open ? v < f.max : v <= f.max);
   if (!ok)
-    scenario_fail(where, std::string("[") + f.section + "] " + f.key + " = " + shown + " is out of range; allowed: " +
+    scenario_fail(where, field_label(f) + " = " + shown + " is out of range; allowed: " +
                              range_text(f));
 }
 

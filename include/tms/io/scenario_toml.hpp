@@ -24,7 +24,7 @@ namespace tms {
 namespace detail {
 
 inline void assign_node(const std::string& where, const ScenarioField& f, const toml::node& n) {
-  const std::string name = std::string("[") + f.section + "] " + f.key;
+  const std::string name = field_label(f);
   auto wrong_type = [&](const char* want) {
     std::ostringstream s;
     n.visit([&](auto&& x) { s << x; });

@@ -198,7 +198,7 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
       using S = std::remove_cvref_t<decltype(wall.shape)>;
       r.position = S::reference_point(wall.shape);
       if constexpr (FlatWallGeometry<S>) {
-        r.load = -force_along(w, S::face_normal(wall.shape));
+        r.load = 0.0 - force_along(w, S::face_normal(wall.shape));  // a wall without load reports 0, not -0
         r.pressure = r.area > 0 ? r.load / r.area : 0.0;
         if (wall.motion.kind == WallMotion::Kind::pressure) {
           r.target_pressure = m.pressure;
