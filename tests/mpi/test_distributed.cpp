@@ -239,6 +239,60 @@ TEST_CASE("Distributed: a short TMS firing with conduction, radiation and convec
   }
 }
 
+TEST_CASE("Distributed: heat on its own clock (tms::HeatSubsteps) takes the one-rank sub-steps and gives the one-rank bits") {
+  const Communicator world;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
+  using Firing = tms::Simulation<tms::OpenMP, Law, Heat, tms::HeatSubsteps<32>>;
+  const Law::Params law = Law::make();
+  const double T_min = law.selector.minimum_temperature;
+  const tms::ParticleSet ps = tms_test::green_body_across_t_min<tms::OpenMP>(T_min, 500, 3);
+  Heat::Params heat = tms_test::paper_sample_heat<Heat>();
+  // Conduction 20 and radiation 100 times the paper sample's, and a furnace at 2.5 T_min from 0.1 s to
+  // 0.2 s: the outer particles' linearised radiation conductance (bounded over [T, T_env]) takes the heat
+  // limit min C/sum G below dt, so the steps go from one sub-step (taken whole, in the pass that finds
+  // the limit) to several, and back to one (found by the limit's own pass after a sub-stepped step).
+  heat.mechanism<tms::Conduction>().length_scaling *= 20;
+  heat.mechanism<tms::Radiation>().area_scaling *= 100;
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  cfg.skin = 2e-12;  // the sintering moves particles past half of it: ranks migrate between sub-stepped steps
+  Firing one(tms::OpenMP{}, ps, law, heat, cfg);
+  DistributedSimulation<tms::OpenMP, Law, Heat, tms::HeatSubsteps<32>> many(world, tms::OpenMP{}, ps, law, heat, cfg);
+  const auto furnace = [T_min](double t) { return t >= 0.1 && t < 0.2 ? 2.5 * T_min : T_min; };
+  one.set_environment(furnace);
+  many.set_environment(furnace);
+  std::size_t single = 0;  // steps of one sub-step
+  for (int k = 0; k < 300; ++k) {
+    one.step();
+    many.step();
+    single += one.heat_substeps().last == 1;
+    CHECK(many.heat_substeps().last == one.heat_substeps().last);  // every rank: the one-rank count
+  }
+  const auto cp = many.checkpoint();
+  const double heat_content = many.total_heat_content();
+  const auto gathered = many.gather();
+  const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
+  const tms::HeatSubstepStats h = many.heat_substeps(), h1 = one.heat_substeps();
+  CHECK(h.most == h1.most);
+  CHECK(h.substeps == h1.substeps);
+  CHECK(same_bits(h.last_limit, h1.last_limit));
+  if (world.root()) {
+    MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions; heat sub-steps: "
+                         << single << " steps of one, at most " << h1.most << ", " << h1.mean() << " per step");
+    CHECK(h1.most >= 2);         // sub-stepping really takes several sub-steps...
+    CHECK(300 - single > 50);   // ... in many steps ...
+    CHECK(single > 100);        // ... between steps of one
+    CHECK(h1.last == 1);
+    CHECK(redistributions / world.size() > 1);
+    CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
+    CHECK(same_bits(heat_content, one.total_heat_content()));
+    CHECK(same_bits(tms::to_host(gathered->backend(), gathered->arrays().heat_flow), one.arrays().heat_flow));
+    CHECK(same_bits(tms::to_host(gathered->backend(), gathered->arrays().conductivity), one.arrays().conductivity));
+  }
+}
+
 TEST_CASE("Distributed: a checkpoint restarts bit-identically on another number of ranks") {
   const Communicator world;
   const tms::ParticleSet ps = tms_test::random_cloud(400, 1e-4, 19, 0.35);

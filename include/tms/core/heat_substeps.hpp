@@ -56,6 +56,8 @@ class HeatSubstepper {
   }
   std::size_t memory_bytes() const { return allocated_bytes(temperature_next_, conductivity_next_, particle_limit_); }
   const HeatSubstepStats& stats() const { return stats_; }
+  // Continues the counts of an earlier run (tms/distributed/ rebuilds a rank's Simulation at migrations).
+  void restore_stats(const HeatSubstepStats& s) { stats_ = s; }
 
   // The stable heat step over the stored conductances [s] (infinite where nothing exchanges heat).
   double limit(const B& backend, const Arrays& particles, const PairListView& l, const double* G, const Constants& c) const {
@@ -70,10 +72,13 @@ class HeatSubstepper {
   // not positive, or where the step needs more than the policy's largest count of sub-steps. Where the
   // last step took one sub-step, this one is first taken whole in the pass that finds the limit (kept
   // where one is enough); otherwise the limit comes from its own lighter pass. Either way the same bits.
+  // hooks (tms/core/step_hooks.hpp): the limit over the whole system, and what runs between sub-steps.
+  template <class Hooks>
   std::size_t run(const B& backend, Arrays& particles, const PairListView& l, const double* G, const Constants& c,
-                  std::size_t step, double time) {
+                  std::size_t step, double time, Hooks&& hooks) {
     const bool tried_whole = stats_.last <= 1;
-    const double stable = tried_whole ? whole_step_and_limit(backend, particles, l, G, c) : limit(backend, particles, l, G, c);
+    const double stable = hooks.heat_limit(tried_whole ? whole_step_and_limit(backend, particles, l, G, c)
+                                                       : limit(backend, particles, l, G, c));
     stats_.last_limit = stable;
     if (!(stable > 0)) {
       std::ostringstream s;
@@ -100,7 +105,10 @@ class HeatSubstepper {
       particles.conductivity.swap(conductivity_next_);
     } else {  // a whole step tried is dropped (heat_flow and the walls' heat are rewritten by the first sub-step)
       const double h = dt / static_cast<double>(n);
-      for (std::size_t s = 0; s < n; ++s) substep(backend, particles, l, G, c, h, s == 0, s + 1 == n, static_cast<double>(n));
+      for (std::size_t s = 0; s < n; ++s) {
+        substep(backend, particles, l, G, c, h, s == 0, s + 1 == n, static_cast<double>(n));
+        if (s + 1 < n) hooks.between_heat_substeps(particles);
+      }
     }
     stats_.last = n;
     stats_.most = n > stats_.most ? n : stats_.most;

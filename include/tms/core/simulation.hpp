@@ -16,7 +16,6 @@
 #pragma once
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -39,32 +38,14 @@
 #include "tms/core/particles.hpp"
 #include "tms/core/policies.hpp"
 #include "tms/core/simulation_config.hpp"
+#include "tms/core/step_hooks.hpp"
+#include "tms/core/step_profile.hpp"
 #include "tms/core/step_physics.hpp"
 #include "tms/schedule/fused.hpp"
 #include "tms/schedule/gather.hpp"
 #include "tms/walls/wall_system.hpp"
 
 namespace tms {
-
-namespace detail {
-// Wall time between backend fences, on sampled steps only.
-template <class B>
-struct StopWatch {
-  const B& backend;
-  bool on;
-  std::chrono::steady_clock::time_point last;
-  StopWatch(const B& b, bool sampled) : backend(b), on(sampled) {
-    if (on) fence(backend), last = std::chrono::steady_clock::now();
-  }
-  void lap(double& into) {
-    if (!on) return;
-    fence(backend);
-    const auto now = std::chrono::steady_clock::now();
-    into += std::chrono::duration<double>(now - last).count();
-    last = now;
-  }
-};
-}  // namespace detail
 
 template <class B, class... Policies>
 class Simulation {
@@ -142,7 +123,11 @@ class Simulation {
   void restore_contacts(const std::vector<ContactRecord<state_type>>& records) { contacts_.restore(backend_, list_, records); }
 
   // ---- running -----------------------------------------------------------------------------
-  void step() {
+  void step() { step(LocalStep{}); }
+  // One step whose whole-system parts (the heat limit, the walls' sums) go through `hooks`
+  // (tms/core/step_hooks.hpp; tms/distributed/ passes its own).
+  template <class Hooks>
+  void step(Hooks&& hooks) {
     if (environment_) environment_temperature_ = environment_(time_);
     constants_.environment_temperature = environment_temperature_;
     const bool sampled = config_.profile_interval && steps_ % config_.profile_interval == 0;
@@ -154,7 +139,7 @@ class Simulation {
     engine_.step(backend_, particles_, contacts_, list_.view(), constants_);
     watch.lap(profile_.pass);
     if constexpr (heat_substepped)
-      substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_);
+      substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_, hooks);
     watch.lap(profile_.heat);
     if constexpr (has_walls) {  // the walls' reports (their heat flow: the sub-steps' mean) and motion
       walls_.after_step(particles_.view(), constants_, config_.time_step);
@@ -211,6 +196,7 @@ class Simulation {
   const wall_system_type& walls() const { return walls_; }
   // Heat on its own clock: the sub-steps taken (the last step's, the most, the mean) and the last limit.
   const HeatSubstepStats& heat_substeps() const { return substepper_.stats(); }
+  void restore_heat_substeps(const HeatSubstepStats& s) { substepper_.restore_stats(s); }  // continues counts
   // The sampled steps' parts (config.profile_interval).
   const StepProfile& profile() const { return profile_; }
   // Backend memory this simulation holds [B]: particles, neighbour list, contact states, the schedule's

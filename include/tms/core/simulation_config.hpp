@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tms/core/step_profile.hpp"  // StepProfile (Simulation::profile())
 #include "tms/core/vec3.hpp"
 
 namespace tms {
@@ -29,15 +30,6 @@ struct SimulationConfig {
   double density_of(int m) const {
     return material_densities.empty() ? density : material_densities.at(static_cast<std::size_t>(m));
   }
-};
-
-// Where sampled steps spent their time (Simulation::profile(), every config.profile_interval steps, each
-// part timed between backend fences): the neighbour check and rebuild, the step's pass, the heat
-// sub-steps (tms::HeatSubsteps).
-struct StepProfile {
-  std::size_t samples = 0;
-  double list = 0, pass = 0, heat = 0;  // [s], summed over the samples
-  double heat_share() const { return list + pass + heat > 0 ? heat / (list + pass + heat) : 0.0; }
 };
 
 // Refuses a config with a value out of range: std::invalid_argument naming the key, the value and

@@ -20,9 +20,10 @@
 // (tms/distributed/ghost_exchange.hpp); then one reduction (did a rank fail, must the list be rebuilt).
 // Every guard_interval steps the guard and the heat step limit, reduced over the ranks.
 //
-// Not distributed yet (refused at compile time): walls (their reports and punches need global sums)
-// and heat on its own clock (tms::HeatSubsteps: the ghosts' temperatures would have to be refreshed
-// between sub-steps). Host backends only for now: the ghost refresh packs on the backend, but the
+// Inside the step, the hooks of tms/distributed/step_exchange.hpp: heat on its own clock
+// (tms::HeatSubsteps) takes the sub-steps of the limit reduced over the ranks, with the ghosts'
+// temperatures refreshed between them. Not distributed yet (refused at compile time): walls (their
+// reports and punches need global sums). Host backends only for now: the ghost refresh packs on the backend, but the
 // gathers read the particle arrays from the host (a CUDA rank would stage them).
 #pragma once
 
@@ -50,6 +51,7 @@
 #include "tms/distributed/ghost_exchange.hpp"
 #include "tms/distributed/particle_records.hpp"
 #include "tms/distributed/slab_decomposition.hpp"
+#include "tms/distributed/step_exchange.hpp"
 
 namespace tms::distributed {
 
@@ -80,9 +82,6 @@ class DistributedSimulation {
   using packet = ContactPacket<state_type>;
   static_assert(!simulation_type::has_walls, "tms::distributed: walls are not distributed yet (their reports and "
                                              "punches need sums over every rank); run them on one rank");
-  static_assert(!simulation_type::heat_substepped,
-                "tms::distributed: heat on its own clock (tms::HeatSubsteps) would need the ghosts' temperatures "
-                "refreshed between sub-steps, which this layer does not do yet: use tms::HeatInPairPass");
 
   // particles: the whole sample on rank 0 (what other ranks pass is not read). Collective.
   DistributedSimulation(Communicator comm, B backend, const ParticleSet& particles, law_table_type law,
@@ -104,10 +103,13 @@ class DistributedSimulation {
   void step() {
     if (rebuild_due_) redistribute();
     std::exception_ptr error;
+    StepExchange<B, storage_type> hooks(comm_, backend_, ghosts_, ids_, owned_, total_);
     try {
-      local_->step();
+      local_->step(hooks);
+    } catch (const PeerFailed&) {  // another rank failed: settle() throws its message
     } catch (...) {
       error = std::current_exception();
+      hooks.fail(simulation_type::heat_substepped);
     }
     ghosts_.refresh(comm_, backend_, local_->arrays().view());
     int due = 0;
@@ -155,6 +157,13 @@ class DistributedSimulation {
   const simulation_type& local() const { return *local_; }
   const std::vector<long long>& global_ids() const { return ids_; }
   const std::vector<unsigned char>& owned() const { return owned_; }
+  // Heat on its own clock: the sub-steps (the same on every rank, and as on one rank).
+  const HeatSubstepStats& heat_substeps() const { return local_->heat_substeps(); }
+  // This rank's sampled steps' parts (config.profile_interval), over every Simulation it has had.
+  StepProfile profile() const {
+    StepProfile p = profile_;
+    return p += local_->profile();
+  }
   double ghost_width() const { return width_; }  // [m]
 
   // ---- the whole system on rank 0 (collective; empty or nothing elsewhere) ----------------------
@@ -211,7 +220,7 @@ class DistributedSimulation {
   // The guard and the heat step limit (tms::Simulation::guard) over every rank: the same exception,
   // with the same global particle named, on every rank.
   void guard() {
-    if constexpr (physics_type::heat_checked)
+    if constexpr (physics_type::heat_checked && !simulation_type::heat_substepped)
       if (config_.check_heat_stability) check_heat_step();
     const double worst = comm_.max(largest_step_displacement(backend_, local_->arrays().view(), config_.time_step));
     if (worst <= config_.max_step_displacement) return;
@@ -222,7 +231,9 @@ class DistributedSimulation {
     std::vector<long long> ids;
     report_instability(records::read(flat, ids), config_.time_step, config_.max_step_displacement, steps_, time_);
   }
-  void check_heat_step() { local_->check_heat_step(comm_.min(local_->max_stable_heat_step())); }
+  void check_heat_step() { local_->check_heat_step(max_stable_heat_step()); }
+  // The stable heat step min_i C_i / sum_j G_ij over every rank [s] (Simulation::max_stable_heat_step's bits).
+  double max_stable_heat_step() { return comm_.min(local_->max_stable_heat_step()); }
 
  private:
   void start(const ParticleSet& given, const std::vector<ContactRecord<state_type>>& contacts, DistributedOptions options,
@@ -327,18 +338,23 @@ class DistributedSimulation {
       if (i >= 0 && j >= 0) cp.contacts.push_back({i, j, c.overlap, true, c.state});
     }
     cp.particles = std::move(local);
+    const bool first_start = !local_;
+    if (local_) profile_ += local_->profile();
+    const HeatSubstepStats substeps = local_ ? local_->heat_substeps() : HeatSubstepStats{};
     settle(comm_, attempt([&] {
       if (at_start) local_ = std::make_unique<simulation_type>(backend_, cp.particles, law_, heat_, local_config(local_rmax));
       else local_ = std::make_unique<simulation_type>(backend_, cp, law_, heat_, local_config(local_rmax));
     }), 0);
     if (environment_) local_->set_environment(environment_);
     else if (fixed_environment_) local_->set_environment_temperature(*fixed_environment_);
+    if constexpr (simulation_type::heat_substepped) local_->restore_heat_substeps(substeps);
     plan_ghosts();
     rebuild_due_ = false;
     ++stats_.redistributions;
-    if constexpr (physics_type::heat_checked)
-      if (config_.check_heat_stability) check_heat_step();
+    if constexpr (physics_type::heat_checked)  // as a Simulation: at the start, and at rebuilds unless sub-stepped
+      if (config_.check_heat_stability && (first_start || !simulation_type::heat_substepped)) check_heat_step();
   }
+
 
   void plan_ghosts() {
     const int ranks = comm_.size(), me = comm_.rank();
@@ -376,6 +392,7 @@ class DistributedSimulation {
   GhostExchange<B, storage_type> ghosts_;
   SlabDecomposition decomposition_;
   DistributionStats stats_;
+  StepProfile profile_;  // the earlier local Simulations' (rebuilt at every migration)
   std::vector<long long> ids_;       // local index -> global id, ascending
   std::vector<unsigned char> owned_;  // local index -> owned by this rank
   std::function<double(double)> environment_;

@@ -6,7 +6,8 @@
 //
 // The plan (who sends which local particles to whom) is made at each redistribution: both sides list
 // the particles in global-id order, so the n-th value sent is the n-th ghost received. Packing and
-// unpacking are backend loops into a backend buffer, staged through the host for MPI.
+// unpacking are backend loops into a backend buffer, staged through the host for MPI. Between heat
+// sub-steps (tms::HeatSubsteps) only the temperatures are refreshed: 8 B per ghost.
 #pragma once
 
 #include <cstddef>
@@ -51,6 +52,7 @@ template <class B, class Storage>
 class GhostExchange {
  public:
   using packer = FieldPacker<ghost_fields_t<Storage>>;
+  using temperature_packer = FieldPacker<FieldList<field::Temperature>>;
   static constexpr std::size_t width = packer::width;
   template <class T>
   using vec = typename B::template vector<T>;
@@ -72,27 +74,21 @@ class GhostExchange {
     }
     from_host(backend, send_index, send_index_);
     from_host(backend, receive_index, receive_index_);
-    send_buffer_.resize(send_index.size() * width);
-    receive_buffer_.resize(receive_index.size() * width);
-    send_scaled_ = scaled(send_offset_);
-    receive_scaled_ = scaled(receive_offset_);
+    full_.size(send_offset_, receive_offset_, packer::width);
+    temperature_.size(send_offset_, receive_offset_, temperature_packer::width);
   }
 
   // Sends the owned particles' state and overwrites the ghosts with their owners'. Collective over the
   // peers of the plan.
   template <class View>
   void refresh(const Communicator& comm, const B& backend, const View& p) {
-    const int* si = raw(send_index_);
-    const int* ri = raw(receive_index_);
-    double* sb = raw(send_buffer_);
-    double* rb = raw(receive_buffer_);
-    parallel_for(backend, send_index_.size(), TMS_LAMBDA(std::size_t s) { packer::pack(p, si[s], sb + s * width); });
-    host_send_ = to_host(backend, send_buffer_);
-    host_receive_.resize(receive_buffer_.size());
-    comm.neighbour_exchange(peers_, host_send_.data(), send_scaled_, host_receive_.data(), receive_scaled_);
-    from_host(backend, host_receive_, receive_buffer_);
-    rb = raw(receive_buffer_);
-    parallel_for(backend, receive_index_.size(), TMS_LAMBDA(std::size_t s) { packer::unpack(p, ri[s], rb + s * width); });
+    exchange<packer>(full_, comm, backend, p);
+  }
+  // The temperatures only (8 B per ghost): between heat sub-steps (tms::HeatSubsteps), which read no
+  // other field of a partner.
+  template <class View>
+  void refresh_temperatures(const Communicator& comm, const B& backend, const View& p) {
+    exchange<temperature_packer>(temperature_, comm, backend, p);
   }
 
   const std::vector<int>& peers() const { return peers_; }
@@ -102,16 +98,41 @@ class GhostExchange {
   std::size_t bytes_per_refresh() const { return send_index_.size() * width * sizeof(double); }
 
  private:
-  static std::vector<std::size_t> scaled(const std::vector<std::size_t>& offsets) {
-    std::vector<std::size_t> out(offsets);
-    for (auto& o : out) o *= width;
-    return out;
+  // The buffers of one kind of refresh (w doubles per particle).
+  struct Channel {
+    vec<double> send, receive;
+    std::vector<double> host_send, host_receive;
+    std::vector<std::size_t> send_scaled, receive_scaled;
+    void size(const std::vector<std::size_t>& so, const std::vector<std::size_t>& ro, std::size_t w) {
+      send.resize(so.back() * w);
+      receive.resize(ro.back() * w);
+      send_scaled = so, receive_scaled = ro;
+      for (auto& o : send_scaled) o *= w;
+      for (auto& o : receive_scaled) o *= w;
+    }
+  };
+
+ public:  // nvcc's extended lambdas may not live in private members
+  template <class Packer, class View>
+  void exchange(Channel& ch, const Communicator& comm, const B& backend, const View& p) {
+    constexpr std::size_t w = Packer::width;
+    const int* si = raw(send_index_);
+    const int* ri = raw(receive_index_);
+    double* sb = raw(ch.send);
+    parallel_for(backend, send_index_.size(), TMS_LAMBDA(std::size_t s) { Packer::pack(p, si[s], sb + s * w); });
+    ch.host_send = to_host(backend, ch.send);
+    ch.host_receive.resize(ch.receive.size());
+    comm.neighbour_exchange(peers_, ch.host_send.data(), ch.send_scaled, ch.host_receive.data(), ch.receive_scaled);
+    from_host(backend, ch.host_receive, ch.receive);
+    const double* rb = raw(ch.receive);
+    parallel_for(backend, receive_index_.size(), TMS_LAMBDA(std::size_t s) { Packer::unpack(p, ri[s], rb + s * w); });
   }
+
+ private:
   std::vector<int> peers_;
-  std::vector<std::size_t> send_offset_, receive_offset_, send_scaled_, receive_scaled_;
+  std::vector<std::size_t> send_offset_, receive_offset_;
   vec<int> send_index_, receive_index_;
-  vec<double> send_buffer_, receive_buffer_;
-  std::vector<double> host_send_, host_receive_;
+  Channel full_, temperature_;
 };
 
 }  // namespace tms::distributed
