@@ -69,6 +69,40 @@ std::string checkpoint_difference(const tms::Checkpoint<State>& a, const tms::Ch
   return {};
 }
 
+// The walls' parts of two checkpoints (every slot's flag, state and action; every wall's motion), and
+// two wall reports, bit for bit; empty when they are the same.
+template <class State>
+std::string wall_difference(const tms::Checkpoint<State>& a, const tms::Checkpoint<State>& b) {
+  if (a.wall_contacts.size() != b.wall_contacts.size())
+    return std::to_string(a.wall_contacts.size()) + " against " + std::to_string(b.wall_contacts.size()) + " wall contacts";
+  for (std::size_t k = 0; k < a.wall_contacts.size(); ++k) {
+    const auto &x = a.wall_contacts[k], &y = b.wall_contacts[k];
+    const auto &p = x.action, &q = y.action;
+    if (x.wall != y.wall || x.particle != y.particle || x.flag != y.flag) return "wall contact " + std::to_string(k) + ": another slot";
+    if (!same_state(x.state, y.state)) return "wall contact " + std::to_string(k) + ": state";
+    if (!same_bits(p.force, q.force) || !same_bits(p.torque, q.torque) || !same_bits(p.heat, q.heat) ||
+        !same_bits(p.normal, q.normal) || !same_bits(p.arm, q.arm) || !same_bits(p.normal_damping, q.normal_damping) ||
+        !same_bits(p.tangential_damping, q.tangential_damping))
+      return "wall contact " + std::to_string(k) + ": action";
+  }
+  if (a.walls.size() != b.walls.size()) return "another number of walls";
+  for (std::size_t w = 0; w < a.walls.size(); ++w) {
+    const tms::WallMotionState &x = a.walls[w], &y = b.walls[w];
+    if (!same_bits(x.displacement, y.displacement) || !same_bits(x.velocity, y.velocity) || !same_bits(x.pressure, y.pressure) ||
+        !same_bits(x.travel, y.travel) || !same_bits(x.speed, y.speed) || !same_bits(x.load, y.load) ||
+        !same_bits(x.speed_change, y.speed_change) || x.chatter != y.chatter)
+      return "wall " + std::to_string(w) + ": motion";
+  }
+  return {};
+}
+bool same_report(const tms::WallReport& a, const tms::WallReport& b) {
+  return a.wall == b.wall && same_bits(a.position, b.position) && same_bits(a.displacement, b.displacement) &&
+         same_bits(a.velocity, b.velocity) && same_bits(a.force, b.force) && same_bits(a.torque, b.torque) &&
+         same_bits(a.heat_flow, b.heat_flow) && same_bits(a.load, b.load) && same_bits(a.area, b.area) &&
+         same_bits(a.pressure, b.pressure) && same_bits(a.target_pressure, b.target_pressure) &&
+         same_bits(a.travel, b.travel) && a.contacts == b.contacts;
+}
+
 // Which rank owns each global id (on rank 0; empty elsewhere).
 template <class D>
 std::vector<int> owners(const D& d) {
@@ -293,6 +327,71 @@ TEST_CASE("Distributed: heat on its own clock (tms::HeatSubsteps) takes the one-
   }
 }
 
+TEST_CASE("Distributed: a firing on an isothermal substrate under a punch gives the one-rank bits, wall reports included") {
+  const Communicator world;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
+  using Walls = tms::Walls<tms::Plane, tms::Disc>;
+  using Fired = tms::Simulation<tms::OpenMP, Law, Heat, tms::Materials<2>, tms::HeatSubsteps<32>, Walls>;
+  using Many = DistributedSimulation<tms::OpenMP, Law, Heat, tms::Materials<2>, tms::HeatSubsteps<32>, Walls>;
+  const Law::Params law = Law::make();
+  const double T_min = law.selector.minimum_temperature;
+  const tms::ParticleSet ps = tms_test::green_body_across_t_min<tms::OpenMP>(T_min, 500, 3);
+  // The floor 1 % of a radius into the lowest particles, isothermal at T_min - 100 K (they stay below
+  // T_min: elastic contacts, whose tangential springs must travel with their particles); a disc punch as
+  // far into the highest (sintering to them), to hold 30 MPa.
+  double bottom = HUGE_VAL, top = -HUGE_VAL, width = 0, R = ps.radius[0];
+  for (std::size_t i = 0; i < ps.size(); ++i) {
+    bottom = std::min(bottom, ps.position[i].z - ps.radius[i]);
+    top = std::max(top, ps.position[i].z + ps.radius[i]);
+    width = std::max(width, std::hypot(ps.position[i].x, ps.position[i].y) + ps.radius[i]);
+  }
+  Fired::wall_set_type walls;
+  walls.add(tms::Plane{{0, 0, bottom + 0.01 * R}, {0, 0, 1}}, {}, 1, tms::WallThermal::isothermal(T_min - 100, 30.0));
+  walls.add(tms::Disc{{0, 0, top - 0.01 * R}, {0, 0, -1}, 1.2 * width},
+            tms::WallMotion::pressure_controlled({.pressure = 30e6, .approach_speed = 1e-8, .mass = 5000}), 1);
+  const auto laws = tms::PairTable<Law::Params, 2>::mixed([&](int, int) { return law; });
+  Heat::Params heat = tms_test::paper_sample_heat<Heat>();
+  heat.mechanism<tms::Conduction>().length_scaling *= 40;  // two sub-steps a step: the walls' heat sub-stepped too
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  cfg.material_densities = {3950, 3950};
+  cfg.skin = 2e-12;
+  Fired one(tms::OpenMP{}, ps, laws, heat, cfg, walls);
+  // Slabs across the walls (along x): every rank's particles touch both, so each wall's sums mix ranks.
+  Many many(world, tms::OpenMP{}, ps, laws, heat, cfg, walls, {/*axis=*/0});
+  const auto furnace = [T_min](double t) { return T_min + 200.0 * t; };
+  one.set_environment(furnace);
+  many.set_environment(furnace);
+  for (int chunk = 0; chunk < 3; ++chunk) {
+    one.run(100);
+    many.run(100);
+    const auto reports = many.wall_reports();
+    const auto cp = many.checkpoint();
+    for (int w = 0; w < 2; ++w) CHECK(same_report(reports[static_cast<std::size_t>(w)], one.walls().report(w)));
+    CHECK(same_bits(many.walls().set().of<tms::Disc>()[0].shape.centre, one.walls().set().of<tms::Disc>()[0].shape.centre));
+    if (world.root()) {
+      CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
+      CHECK(wall_difference(cp, one.checkpoint()) == "");
+    }
+  }
+  const tms::WallReport floor = one.walls().report(0), punch = one.walls().report(1);
+  const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
+  if (world.root()) {
+    MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions; floor: " << floor.contacts
+                         << " contacts, " << floor.heat_flow << " W in; punch: " << punch.contacts << " contacts, load "
+                         << punch.load << " N (P A = " << punch.target_pressure * punch.area << " N), travel " << punch.travel
+                         << " m; heat sub-steps at most " << one.heat_substeps().most);
+    CHECK(floor.contacts > 20);
+    CHECK(punch.contacts > 20);
+    CHECK(floor.heat_flow > 0);  // the floor, colder than the body's lower half, cools it
+    CHECK(punch.travel != 0);   // the punch moves
+    CHECK(one.heat_substeps().most > 1);
+    CHECK(redistributions / world.size() > 1);
+  }
+}
+
 TEST_CASE("Distributed: a checkpoint restarts bit-identically on another number of ranks") {
   const Communicator world;
   const tms::ParticleSet ps = tms_test::random_cloud(400, 1e-4, 19, 0.35);
@@ -325,6 +424,36 @@ TEST_CASE("Distributed: a checkpoint restarts bit-identically on another number 
     MPI_Comm_free(&sub);
   }
   MPI_Barrier(MPI_COMM_WORLD);
+}
+
+TEST_CASE("Distributed: a failure on one rank inside a sub-stepped step stops every rank with its message") {
+  const Communicator world;
+  using Law = tms::TmsContact<>;
+  using Heat = tms::Heat<tms::AluminaProperties, tms::Conduction, tms::Radiation, tms::Convection>;
+  const Law::Params law = Law::make();
+  const double T_min = law.selector.minimum_temperature;
+  const tms::ParticleSet ps = tms_test::green_body_across_t_min<tms::OpenMP>(T_min, 500, 3);
+  tms::SimulationConfig cfg;
+  cfg.time_step = 1e-3;
+  cfg.mass_scale = 1.8e19;
+  DistributedSimulation<tms::OpenMP, Law, Heat, tms::HeatSubsteps<32>> many(world, tms::OpenMP{}, ps, law,
+                                                                            tms_test::paper_sample_heat<Heat>(), cfg);
+  // The furnace program fails on the last rank only, at the start of step 5 (before the step's first
+  // collective, the sub-step limit's reduction, which the other ranks wait in).
+  const int failing = world.size() - 1;
+  many.set_environment([&](double t) {
+    if (world.rank() == failing && t > 4.5e-3) throw std::runtime_error("furnace program broken");
+    return T_min;
+  });
+  std::string message;
+  try {
+    many.run(10);
+  } catch (const std::exception& e) {
+    message = e.what();
+  }
+  CHECK(many.step_count() == 5);  // every rank stopped in the same step
+  CHECK(message.find("furnace program broken") != std::string::npos);
+  if (world.size() > 1 && world.rank() != failing) CHECK(message.find("rank " + std::to_string(failing) + " stopped") != std::string::npos);
 }
 
 TEST_CASE("Distributed: bad input on one rank stops every rank with its message") {

@@ -142,7 +142,7 @@ class Simulation {
       substepper_.run(backend_, particles_, list_.view(), raw(contacts_.conductance), constants_, steps_, time_, hooks);
     watch.lap(profile_.heat);
     if constexpr (has_walls) {  // the walls' reports (their heat flow: the sub-steps' mean) and motion
-      walls_.after_step(particles_.view(), constants_, config_.time_step);
+      walls_.after_step(particles_.view(), constants_, config_.time_step, hooks);
       watch.lap(profile_.pass);
     }
     profile_.samples += sampled;

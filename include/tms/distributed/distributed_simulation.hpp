@@ -1,35 +1,22 @@
 // tms/distributed/distributed_simulation.hpp: a Simulation spread over the ranks of an MPI
-// communicator, giving the same bits as one rank (and as a plain tms::Simulation) on any number of ranks.
+// communicator, giving the same bits as one rank (and as a plain tms::Simulation) on any number of ranks
+// (docs/distributed.md says how and why).
 //
-// It is a policy over the backend, not a second solver: each rank runs an ordinary
-// tms::Simulation<B, Policies...> (the same law, heat and integrator code) over the particles it owns
-// plus ghosts, the other ranks' particles within reach of its slab (tms/distributed/slab_decomposition.hpp).
-// Particles keep their index in the starting ParticleSet for the whole run: that is their global id,
-// and each rank keeps its particles, owned and ghosts together, sorted by global id. Why that gives
-// the one-rank bits: the core sums each particle's pairs in a fixed order, its row of the half list
-// (partners j > i, ascending) and then its transposed row (partners k < i, ascending), and open pairs
-// add nothing; with local indices ordered as the global ids, every owned particle meets exactly its
-// global partners in exactly that order, with inputs that are the owners' values (the ghosts are
-// refreshed after every step). Reductions of observables run on rank 0 over the gathered particles in
-// global-id order (tms/distributed/gathered_system.hpp): the one-rank code over the one-rank data.
-//
-// One step: (when some particle moved half the skin since the last decomposition) migration: new
-// balanced slabs, every particle sent to its new owner and to the ranks that hold it as a ghost, each
-// live contact's state sent with its pair (keyed by the two global ids), and each rank's Simulation
-// rebuilt from those as from a checkpoint; then the local step; then the ghost refresh
-// (tms/distributed/ghost_exchange.hpp); then one reduction (did a rank fail, must the list be rebuilt).
-// Every guard_interval steps the guard and the heat step limit, reduced over the ranks.
-//
-// Inside the step, the hooks of tms/distributed/step_exchange.hpp: heat on its own clock
-// (tms::HeatSubsteps) takes the sub-steps of the limit reduced over the ranks, with the ghosts'
-// temperatures refreshed between them. Not distributed yet (refused at compile time): walls (their
-// reports and punches need global sums). Host backends only for now: the ghost refresh packs on the backend, but the
-// gathers read the particle arrays from the host (a CUDA rank would stage them).
+// A policy over the backend, not a second solver: each rank runs an ordinary tms::Simulation<B,
+// Policies...> over the particles its slab owns plus ghosts (tms/distributed/slab_decomposition.hpp),
+// sorted by global id (a particle's index in the starting ParticleSet), so that every owned particle
+// meets its partners in the one-rank order with the owners' values. One step: (when some particle has
+// moved half the skin) a migration (tms/distributed/migration.hpp: new balanced slabs, each particle, live
+// contact and wall contact sent to the ranks that hold it, each rank's Simulation rebuilt as from a
+// checkpoint); the local step, whose whole-system parts go through the hooks of step_exchange.hpp (the
+// heat sub-step limit, the ghosts' temperatures between sub-steps, the walls' sums); the ghost refresh
+// (ghost_exchange.hpp); one reduction (did a rank fail, must the list be rebuilt). Observables run on
+// rank 0 over the gathered particles (gathered_system.hpp): the one-rank code over the one-rank data.
+// Host backends only for now: the gathers read the particle arrays from the host (a CUDA rank would
+// stage them).
 #pragma once
 
 #include <algorithm>
-#include <climits>
-#include <cmath>
 #include <cstddef>
 #include <exception>
 #include <functional>
@@ -48,6 +35,7 @@
 #include "tms/core/simulation_config.hpp"
 #include "tms/distributed/communicator.hpp"
 #include "tms/distributed/gathered_system.hpp"
+#include "tms/distributed/migration.hpp"
 #include "tms/distributed/ghost_exchange.hpp"
 #include "tms/distributed/particle_records.hpp"
 #include "tms/distributed/slab_decomposition.hpp"
@@ -80,36 +68,46 @@ class DistributedSimulation {
   using gathered_type = GatheredSystem<B, storage_type, constants_type>;
   using records = ParticleRecords<storage_type>;
   using packet = ContactPacket<state_type>;
-  static_assert(!simulation_type::has_walls, "tms::distributed: walls are not distributed yet (their reports and "
-                                             "punches need sums over every rank); run them on one rank");
+  using wall_packet = WallPacket<state_type>;
+  using wall_set_type = typename simulation_type::wall_set_type;
+  using hooks_type = StepExchange<B, storage_type>;
 
-  // particles: the whole sample on rank 0 (what other ranks pass is not read). Collective.
+  // particles: the whole sample on rank 0 (what other ranks pass is not read); walls: with a Walls
+  // policy, the walls at the start (the same on every rank). Collective.
   DistributedSimulation(Communicator comm, B backend, const ParticleSet& particles, law_table_type law,
                         heat_params heat = {}, SimulationConfig config = {}, DistributedOptions options = {})
-      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)) {
-    start(particles, {}, options, /*at_start=*/true);
+      : DistributedSimulation(comm, backend, particles, std::move(law), heat, std::move(config), wall_set_type{}, options) {}
+  DistributedSimulation(Communicator comm, B backend, const ParticleSet& particles, law_table_type law, heat_params heat,
+                        SimulationConfig config, const wall_set_type& walls, DistributedOptions options = {})
+      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)), walls_(walls) {
+    start(particles, {}, {}, {}, options, /*at_start=*/true);
   }
   // Resumes a checkpoint (on rank 0) taken on any number of ranks (checkpoint(), or a one-rank
-  // Simulation's). Collective.
+  // Simulation's), with the walls the run started with. Collective.
   DistributedSimulation(Communicator comm, B backend, const Checkpoint<state_type>& cp, law_table_type law,
                         heat_params heat = {}, SimulationConfig config = {}, DistributedOptions options = {})
-      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)) {
+      : DistributedSimulation(comm, backend, cp, std::move(law), heat, std::move(config), wall_set_type{}, options) {}
+  DistributedSimulation(Communicator comm, B backend, const Checkpoint<state_type>& cp, law_table_type law, heat_params heat,
+                        SimulationConfig config, const wall_set_type& walls, DistributedOptions options = {})
+      : comm_(comm), backend_(backend), law_(std::move(law)), heat_(heat), config_(std::move(config)), walls_(walls) {
     time_ = comm_.broadcast_value(cp.time);
     steps_ = comm_.broadcast_value(cp.steps);
-    start(cp.particles, cp.contacts, options, /*at_start=*/false);
+    std::vector<WallMotionState> motions = comm_.root() ? cp.walls : std::vector<WallMotionState>{};
+    comm_.broadcast(motions);
+    start(cp.particles, cp.contacts, cp.wall_contacts, motions, options, /*at_start=*/false);
   }
 
   // ---- running (collective) ----------------------------------------------------------------------
   void step() {
     if (rebuild_due_) redistribute();
     std::exception_ptr error;
-    StepExchange<B, storage_type> hooks(comm_, backend_, ghosts_, ids_, owned_, total_);
+    hooks_type hooks(comm_, backend_, &ghosts_, ids_, owned_, total_);
     try {
       local_->step(hooks);
     } catch (const PeerFailed&) {  // another rank failed: settle() throws its message
     } catch (...) {
       error = std::current_exception();
-      hooks.fail(simulation_type::heat_substepped);
+      hooks.fail(simulation_type::heat_substepped || punches_);
     }
     ghosts_.refresh(comm_, backend_, local_->arrays().view());
     int due = 0;
@@ -130,7 +128,7 @@ class DistributedSimulation {
     std::vector<std::size_t> mine;
     for (std::size_t k = 0; k < ids_.size(); ++k)
       if (owned_[k]) mine.push_back(k);
-    distribute(here, mine, ids_, owned_contacts(), /*at_start=*/false);
+    distribute(here, mine, ids_, owned_contacts(), owned_wall_contacts(), wall_motions(), /*at_start=*/false);
   }
 
   // The same on every rank (as tms::Simulation's).
@@ -144,6 +142,25 @@ class DistributedSimulation {
     fixed_environment_.reset();
     local_->set_environment(environment_);
   }
+
+  // ---- walls: where they are and their motion on every rank; their reports are collective -------------
+  const auto& walls() const { return local_->walls(); }  // set(), motion(w), size() (report(w): wall_report)
+  WallReport wall_report(int w) const {
+    hooks_type sums(comm_, backend_, nullptr, ids_, owned_, total_);
+    return local_->walls().report(w, sums);
+  }
+  std::vector<WallReport> wall_reports() const {
+    std::vector<WallReport> out;
+    for (int w = 0; w < static_cast<int>(walls_.size()); ++w) out.push_back(wall_report(w));
+    return out;
+  }
+  // As Simulation::walls().set_velocity / set_pressure; the same on every rank.
+  void set_wall_velocity(int w, const Vec3& v) {
+    local_->walls().set_velocity(w, v);
+    wall_velocity_.resize(walls_.size());
+    wall_velocity_[static_cast<std::size_t>(w)] = v;
+  }
+  void set_wall_pressure(int w, double pressure) { local_->walls().set_pressure(w, pressure); }
 
   // ---- state -----------------------------------------------------------------------------------
   double time() const { return time_; }
@@ -181,14 +198,13 @@ class DistributedSimulation {
   Checkpoint<state_type> checkpoint() const {
     Checkpoint<state_type> cp;
     cp.particles = particles();
-    std::vector<packet> all = comm_.gather(owned_contacts());
-    std::sort(all.begin(), all.end(), [](const packet& a, const packet& b) {
-      return a.first != b.first ? a.first < b.first : a.second < b.second;
-    });
-    for (const packet& c : all)
-      cp.contacts.push_back({static_cast<int>(c.first), static_cast<int>(c.second), c.overlap, true, c.state});
+    cp.contacts = gather_contacts(comm_, owned_contacts());
     cp.time = time_;
     cp.steps = steps_;
+    if constexpr (simulation_type::has_walls) {
+      cp.wall_contacts = gather_wall_contacts(comm_, owned_wall_contacts(), walls_);
+      cp.walls = local_->walls().motion_records();
+    }
     return cp;
   }
 
@@ -236,34 +252,21 @@ class DistributedSimulation {
   double max_stable_heat_step() { return comm_.min(local_->max_stable_heat_step()); }
 
  private:
-  void start(const ParticleSet& given, const std::vector<ContactRecord<state_type>>& contacts, DistributedOptions options,
-             bool at_start) {
+  void start(const ParticleSet& given, const std::vector<ContactRecord<state_type>>& contacts,
+             const std::vector<WallContactRecord<state_type>>& wall_contacts, const std::vector<WallMotionState>& motions,
+             DistributedOptions options, bool at_start) {
     ParticleSet p = comm_.root() ? given : ParticleSet{};
     p.complete();
     total_ = comm_.broadcast_value(p.size());
-    settle(comm_, attempt([&] {  // named by global id here (a rank's Simulation would name its local index)
-      for (std::size_t k = 0; k < p.size(); ++k)
-        if (!(p.radius[k] > 0) || !std::isfinite(p.radius[k]))
-          throw std::invalid_argument("tms::distributed: particle " + std::to_string(k) + " has radius " +
-                                      std::to_string(p.radius[k]) + " m; radii must be finite and > 0");
-    }), 0);
-    double rmax = 0;
-    Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      rmax = std::max(rmax, p.radius[k]);
-      const Vec3 x = p.position[k];
-      lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
-      hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
-    }
-    rmax = comm_.broadcast_value(rmax);
+    settle(comm_, attempt([&] { check_radii(p); }), 0);
+    const SampleExtent extent = sample_extent(p);
+    const double rmax = comm_.broadcast_value(extent.largest_radius);
     validate(config_, rmax);
     skin_ = config_.skin > 0 ? config_.skin : 0.25 * rmax;
     if (options.axis < -1 || options.axis > 2)
       throw std::invalid_argument("tms::distributed::DistributedOptions: axis = " + std::to_string(options.axis) +
                                   "; allowed: 0 (x), 1 (y), 2 (z) or -1 (the longest extent)");
-    const Vec3 extent = hi - lo;
-    const int longest = extent.x >= extent.y && extent.x >= extent.z ? 0 : (extent.y >= extent.z ? 1 : 2);
-    axis_ = comm_.broadcast_value(options.axis >= 0 ? options.axis : longest);
+    axis_ = comm_.broadcast_value(options.axis >= 0 ? options.axis : extent.longest_axis);
     // The reach of the laws as the Simulation computes it (a Simulation of no particles).
     const simulation_type probe(backend_, ParticleSet{}, law_, heat_, local_config(0.0));
     width_ = (2.0 * rmax + probe.interaction_reach() + skin_) * (1.0 + 1e-9);
@@ -273,7 +276,12 @@ class DistributedSimulation {
     std::vector<packet> packets;
     for (const auto& c : contacts)
       if (c.active) packets.push_back({c.i, c.j, c.overlap, c.state});
-    distribute(p, mine, ids, packets, at_start);
+    std::vector<wall_packet> slots;
+    for (const auto& w : wall_contacts) slots.push_back({w.particle, w});
+    if constexpr (simulation_type::has_walls)
+      for (int w = 0; w < static_cast<int>(walls_.size()); ++w)
+        walls_.visit(w, [&](const auto& wall) { punches_ |= wall.motion.kind == WallMotion::Kind::pressure; });
+    distribute(p, mine, ids, packets, slots, motions, at_start);
   }
 
   // The local Simulation's settings: no guard or heat check of its own (this class runs them over
@@ -287,66 +295,60 @@ class DistributedSimulation {
     return c;
   }
 
-  // The live contacts whose first particle this rank owns (each live pair once over the ranks).
+  // The live contacts whose first particle this rank owns (each live pair once over the ranks), and the
+  // (particle, wall) contacts of the particles it owns.
   std::vector<packet> owned_contacts() const {
     std::vector<packet> out;
     for (const auto& c : local_->contacts())
       if (c.active && owned_[c.i]) out.push_back({ids_[c.i], ids_[c.j], c.overlap, c.state});
     return out;
   }
+  std::vector<wall_packet> owned_wall_contacts() const {
+    std::vector<wall_packet> out;
+    if constexpr (simulation_type::has_walls)
+      for (const auto& r : local_->walls().contact_records())
+        if (owned_[static_cast<std::size_t>(r.particle)]) out.push_back({ids_[static_cast<std::size_t>(r.particle)], r});
+    return out;
+  }
+  std::vector<WallMotionState> wall_motions() const {
+    if constexpr (simulation_type::has_walls) return local_->walls().motion_records();
+    else return {};
+  }
 
-  // Sends particles `mine` of `source` (global ids `ids`, ascending) and the contacts (whose first
-  // particles are among them) to their new holders and rebuilds this rank's Simulation. Collective.
+  // Sends particles `mine` of `source` (global ids `ids`, ascending), their contacts and wall contacts to
+  // their new holders (tms/distributed/migration.hpp) and rebuilds this rank's Simulation. Collective.
   void distribute(const ParticleSet& source, const std::vector<std::size_t>& mine, const std::vector<long long>& ids,
-                  const std::vector<packet>& contacts, bool at_start) {
+                  const std::vector<packet>& contacts, const std::vector<wall_packet>& wall_contacts,
+                  const std::vector<WallMotionState>& motions, bool at_start) {
     std::vector<double> axis_values;
     for (std::size_t k : mine) axis_values.push_back(along(source.position[k], axis_));
     decomposition_ = SlabDecomposition::balanced(comm_, axis_, axis_values, width_);
-    const int ranks = comm_.size(), me = comm_.rank();
-    std::vector<std::vector<double>> to(ranks);
-    std::vector<std::vector<packet>> contacts_to(ranks);
-    int first = 0, last = 0;
-    for (std::size_t k : mine) {
-      decomposition_.holders(along(source.position[k], axis_), first, last);
-      for (int r = first; r < last; ++r) records::append(to[r], ids[k], source, k);
-    }
-    for (const packet& c : contacts) {  // to every holder of its first particle; kept where both are
-      const auto at = std::lower_bound(ids.begin(), ids.end(), c.first) - ids.begin();
-      if (at == static_cast<std::ptrdiff_t>(ids.size()) || ids[static_cast<std::size_t>(at)] != c.first) continue;
-      decomposition_.holders(along(source.position[static_cast<std::size_t>(at)], axis_), first, last);
-      for (int r = first; r < last; ++r) contacts_to[r].push_back(c);
-    }
-    std::vector<std::size_t> from;
-    const std::vector<double> arrived = comm_.exchange(to, &from);
-    const std::vector<packet> contacts_here = comm_.exchange(contacts_to);
-    for (int r = 0; r < ranks; ++r)
-      for (std::size_t q = from[r]; r != me && q < from[r + 1]; q += records::width)
-        stats_.arrived += decomposition_.owner(along(Vec3{arrived[q + 1], arrived[q + 2], arrived[q + 3]}, axis_)) == me;
-
-    ParticleSet local = records::read(arrived, ids_);
+    Migration<state_type> m = migrate<storage_type>(comm_, decomposition_, source, mine, ids, contacts, wall_contacts);
+    stats_.arrived += m.arrived;
+    ids_ = std::move(m.ids);
+    Checkpoint<state_type>& cp = m.checkpoint;
     owned_.assign(ids_.size(), 0);
     double local_rmax = 0;
     for (std::size_t k = 0; k < ids_.size(); ++k) {
-      owned_[k] = decomposition_.owner(along(local.position[k], axis_)) == me;
-      local_rmax = std::max(local_rmax, local.radius[k]);
+      owned_[k] = decomposition_.owner(along(cp.particles.position[k], axis_)) == comm_.rank();
+      local_rmax = std::max(local_rmax, cp.particles.radius[k]);
     }
-    Checkpoint<state_type> cp;
     cp.time = time_;
     cp.steps = steps_;
-    for (const packet& c : contacts_here) {
-      const int i = local_index(c.first), j = local_index(c.second);
-      if (i >= 0 && j >= 0) cp.contacts.push_back({i, j, c.overlap, true, c.state});
-    }
-    cp.particles = std::move(local);
+    cp.walls = motions;
     const bool first_start = !local_;
     if (local_) profile_ += local_->profile();
     const HeatSubstepStats substeps = local_ ? local_->heat_substeps() : HeatSubstepStats{};
     settle(comm_, attempt([&] {
-      if (at_start) local_ = std::make_unique<simulation_type>(backend_, cp.particles, law_, heat_, local_config(local_rmax));
-      else local_ = std::make_unique<simulation_type>(backend_, cp, law_, heat_, local_config(local_rmax));
+      const SimulationConfig c = local_config(local_rmax);
+      if (at_start) local_ = std::make_unique<simulation_type>(backend_, cp.particles, law_, heat_, c, walls_);
+      else local_ = std::make_unique<simulation_type>(backend_, cp, law_, heat_, c, walls_);
     }), 0);
     if (environment_) local_->set_environment(environment_);
     else if (fixed_environment_) local_->set_environment_temperature(*fixed_environment_);
+    if constexpr (simulation_type::has_walls)
+      for (std::size_t w = 0; w < wall_velocity_.size(); ++w)
+        if (wall_velocity_[w]) local_->walls().set_velocity(static_cast<int>(w), *wall_velocity_[w]);
     if constexpr (simulation_type::heat_substepped) local_->restore_heat_substeps(substeps);
     plan_ghosts();
     rebuild_due_ = false;
@@ -354,7 +356,6 @@ class DistributedSimulation {
     if constexpr (physics_type::heat_checked)  // as a Simulation: at the start, and at rebuilds unless sub-stepped
       if (config_.check_heat_stability && (first_start || !simulation_type::heat_substepped)) check_heat_step();
   }
-
 
   void plan_ghosts() {
     const int ranks = comm_.size(), me = comm_.rank();
@@ -378,16 +379,15 @@ class DistributedSimulation {
     stats_.ghost_bytes_per_step = ghosts_.bytes_per_refresh();
   }
 
-  int local_index(long long id) const {
-    const auto it = std::lower_bound(ids_.begin(), ids_.end(), id);
-    return it != ids_.end() && *it == id ? static_cast<int>(it - ids_.begin()) : -1;
-  }
 
   Communicator comm_;
   B backend_;
   law_table_type law_;
   heat_params heat_;
   SimulationConfig config_;
+  wall_set_type walls_;                          // the walls at the start
+  std::vector<std::optional<Vec3>> wall_velocity_;  // set_wall_velocity's, applied again at every rebuild
+  bool punches_ = false;                         // a pressure-controlled wall: its load is summed in every step
   std::unique_ptr<simulation_type> local_;
   GhostExchange<B, storage_type> ghosts_;
   SlabDecomposition decomposition_;

@@ -1,6 +1,7 @@
 // tms/distributed/particle_records.hpp: particles and contacts as flat records that travel between
 // ranks: a migrating particle's state (what a ParticleSet holds), every field of a particle for the
-// gathers that observers read on rank 0, and a contact's state keyed by its two global particle ids.
+// gathers that observers read on rank 0, a contact's state keyed by its two global particle ids, and a
+// (particle, wall) contact's keyed by the particle's.
 // Every value travels as a double (ints, unsigneds and floats convert to double and back exactly), so
 // a record is a run of doubles whose first is the particle's global id (exact below 2^53).
 #pragma once
@@ -14,6 +15,7 @@
 #include "tms/core/fields.hpp"
 #include "tms/core/particles.hpp"
 #include "tms/core/vec3.hpp"
+#include "tms/walls/wall_action.hpp"
 
 namespace tms::distributed {
 
@@ -109,6 +111,13 @@ struct ContactPacket {
   long long first, second;
   double overlap;  // delta [m], as the sending rank computed it (ContactStore::records)
   State state;
+};
+
+// ---- a (particle, wall) contact: the particle's global id and the slot (its particle field unused) --
+template <class State>
+struct WallPacket {
+  long long particle;
+  WallContactRecord<State> record;
 };
 
 }  // namespace tms::distributed

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "tms/core/particles.hpp"
+#include "tms/core/vec3.hpp"
 #include "tms/distributed/communicator.hpp"
 
 namespace tms::distributed {
@@ -88,6 +90,34 @@ class SlabDecomposition {
   std::vector<double> cuts_;
   double width_ = 0;
 };
+
+// The starting sample (root's particles): its largest radius and the axis of its longest extent
+// (0: x, 1: y, 2: z), which the slabs cut across unless told otherwise.
+struct SampleExtent {
+  double largest_radius = 0;
+  int longest_axis = 0;
+};
+inline SampleExtent sample_extent(const ParticleSet& p) {
+  SampleExtent e;
+  Vec3 lo{HUGE_VAL, HUGE_VAL, HUGE_VAL}, hi{-HUGE_VAL, -HUGE_VAL, -HUGE_VAL};
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    e.largest_radius = std::max(e.largest_radius, p.radius[k]);
+    const Vec3 x = p.position[k];
+    lo = {std::min(lo.x, x.x), std::min(lo.y, x.y), std::min(lo.z, x.z)};
+    hi = {std::max(hi.x, x.x), std::max(hi.y, x.y), std::max(hi.z, x.z)};
+  }
+  const Vec3 d = hi - lo;
+  e.longest_axis = d.x >= d.y && d.x >= d.z ? 0 : (d.y >= d.z ? 1 : 2);
+  return e;
+}
+// Refuses a radius that is not finite and > 0, named by global id (a rank's Simulation would name its
+// local index).
+inline void check_radii(const ParticleSet& p) {
+  for (std::size_t k = 0; k < p.size(); ++k)
+    if (!(p.radius[k] > 0) || !std::isfinite(p.radius[k]))
+      throw std::invalid_argument("tms::distributed: particle " + std::to_string(k) + " has radius " +
+                                  std::to_string(p.radius[k]) + " m; radii must be finite and > 0");
+}
 
 // The coordinate of a position along an axis (0: x, 1: y, 2: z).
 template <class V>

@@ -41,7 +41,8 @@ class StepExchange {
   template <class T>
   using vec = typename B::template vector<T>;
 
-  StepExchange(const Communicator& comm, const B& backend, GhostExchange<B, Storage>& ghosts, const std::vector<long long>& ids,
+  // ghosts: null outside a step (the walls' reports need no refresh).
+  StepExchange(const Communicator& comm, const B& backend, GhostExchange<B, Storage>* ghosts, const std::vector<long long>& ids,
                const std::vector<unsigned char>& owned, std::size_t total)
       : comm_(comm), backend_(backend), ghosts_(ghosts), ids_(ids), owned_(owned), total_(total) {}
 
@@ -51,7 +52,7 @@ class StepExchange {
   }
   template <class Arrays>
   void between_heat_substeps(Arrays& particles) {
-    ghosts_.refresh_temperatures(comm_, backend_, particles.view());
+    ghosts_->refresh_temperatures(comm_, backend_, particles.view());
   }
   template <class F>
   double particle_sum(const B& backend, std::size_t n, F f) {
@@ -94,7 +95,7 @@ class StepExchange {
 
   const Communicator& comm_;
   const B& backend_;
-  GhostExchange<B, Storage>& ghosts_;
+  GhostExchange<B, Storage>* ghosts_;
   const std::vector<long long>& ids_;
   const std::vector<unsigned char>& owned_;
   std::size_t total_;

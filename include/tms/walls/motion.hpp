@@ -23,9 +23,11 @@
 #pragma once
 
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
+#include "tms/core/guard.hpp"  // InstabilityError
 #include "tms/core/vec3.hpp"
 
 namespace tms {
@@ -104,6 +106,25 @@ inline void check_motion(const WallMotion& m, bool flat, double shape_area, cons
 // the target force P A [N], the dashpot c [kg/s], the mass M [kg], the load L [N] and dt [s].
 inline double punch_speed(double speed, double target_force, double dashpot, double mass, double load, double dt) {
   return (mass * speed + dt * (target_force - load)) / (mass + dashpot * dt);
+}
+
+// A punch whose speed swings back and forth by more than v_0 / 2 every step, 16 steps in a row, is
+// unstable: the run stops with the stiffness it meets and the remedies. change: this step's change of
+// its speed; load_change: of its load; target_force: P A [N].
+inline void check_chatter(int w, const char* name, WallMotionState& m, double change, double load_change, double dt,
+                          double approach_speed, double target_force) {
+  const bool swings = change * m.speed_change < 0 && std::fabs(change) > 0.5 * approach_speed;
+  m.chatter = swings ? m.chatter + 1 : 0;
+  m.speed_change = change;
+  if (m.chatter < 16) return;
+  const double stiffness = std::fabs(load_change / (dt * (m.speed - change)));  // |dL| over the last step's travel
+  std::ostringstream s;
+  s << "tms::Simulation: the pressure-controlled wall " << w << " (" << name << ") chatters: its speed swings "
+    << "back and forth by more than half its approach speed every step (now " << m.speed << " m/s). Its contacts "
+    << "are too stiff for its step: it meets K = " << stiffness << " N/m, and a massless punch is stable only while "
+    << "K dt approach_speed < 2 P A. Lower approach_speed below " << target_force / (stiffness * dt)
+    << " m/s, or give the punch a mass of at least " << 0.25 * stiffness * dt * dt << " kg (tms/walls/motion.hpp).";
+  throw InstabilityError(s.str());
 }
 
 }  // namespace detail

@@ -1,6 +1,9 @@
 // tms/walls/wall_action.hpp: what one particle-wall contact leaves for the walls' outputs (its
-// action on the wall) and the flag of its slot; also what a checkpoint keeps of such a contact.
+// action on the wall) and the flag of its slot; also what a checkpoint keeps of such a contact, and
+// what a wall reports (WallReport).
 #pragma once
+
+#include <cstddef>
 
 #include "tms/core/vec3.hpp"
 
@@ -35,6 +38,24 @@ struct WallContactRecord {
   unsigned char flag = 0;
   State state{};
   WallAction<true> action{};
+};
+
+// One wall's outputs after a step (SI units): WallSystem::report.
+struct WallReport {
+  int wall = 0;
+  const char* shape = "";
+  Vec3 position;         // its reference point now [m] (a plane's point, a disc's centre, ...)
+  Vec3 displacement;     // since the start [m]
+  Vec3 velocity;         // during the last step [m/s]
+  Vec3 force;            // on the wall from the particles [N]
+  Vec3 torque;           // on the wall about its reference point [N m]
+  double heat_flow = 0;  // into the wall [W] (0 for an adiabatic wall)
+  double load = 0;       // flat walls: the compressive load -force . face normal [N]
+  double area = 0;       // flat walls: the area the pressure is taken over [m^2] (0: a plane without one)
+  double pressure = 0;   // load / area [Pa] (0 without an area)
+  double target_pressure = 0;  // a punch's target P [Pa]
+  double travel = 0;           // a punch's travel along its face normal, toward the particles [m]
+  std::size_t contacts = 0;    // particles the law acts between and the wall
 };
 
 }  // namespace tms

@@ -17,7 +17,6 @@
 #include <array>
 #include <cmath>
 #include <cstddef>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <tuple>
@@ -27,8 +26,8 @@
 
 #include "tms/concepts.hpp"
 #include "tms/config.hpp"
-#include "tms/core/guard.hpp"
 #include "tms/core/particle_arrays.hpp"
+#include "tms/core/step_hooks.hpp"
 #include "tms/core/vec3.hpp"
 #include "tms/walls/motion.hpp"
 #include "tms/walls/wall_action.hpp"
@@ -36,24 +35,6 @@
 #include "tms/walls/walls.hpp"
 
 namespace tms {
-
-// One wall's outputs after a step (SI units).
-struct WallReport {
-  int wall = 0;
-  const char* shape = "";
-  Vec3 position;         // its reference point now [m] (a plane's point, a disc's centre, ...)
-  Vec3 displacement;     // since the start [m]
-  Vec3 velocity;         // during the last step [m/s]
-  Vec3 force;            // on the wall from the particles [N]
-  Vec3 torque;           // on the wall about its reference point [N m]
-  double heat_flow = 0;  // into the wall [W] (0 for an adiabatic wall)
-  double load = 0;       // flat walls: the compressive load -force . face normal [N]
-  double area = 0;       // flat walls: the area the pressure is taken over [m^2] (0: a plane without one)
-  double pressure = 0;   // load / area [Pa] (0 without an area)
-  double target_pressure = 0;  // a punch's target P [Pa]
-  double travel = 0;           // a punch's travel along its face normal, toward the particles [m]
-  std::size_t contacts = 0;    // particles the law acts between and the wall
-};
 
 template <class B, class Physics, class Storage, class Policy = typename Physics::walls_type>
 class WallSystem;
@@ -147,7 +128,9 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     if (dirty_) upload(c);
   }
   // After a step (p: the particles as it left them): every moving wall advances (tms/walls/motion.hpp).
-  void after_step(const view_type& p, Constants& c, double dt) {
+  // sums: how a punch's load is summed (tms/core/step_hooks.hpp: over every rank where distributed).
+  template <class Sums = LocalStep>
+  void after_step(const view_type& p, Constants& c, double dt, Sums&& sums = Sums{}) {
     view_ = p;
     bool moved = false;
     for (int w = 0; w < static_cast<int>(set_.size()); ++w) {
@@ -159,9 +142,9 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
         if constexpr (FlatWallGeometry<S>) {
           if (wall.motion.kind == WallMotion::Kind::pressure) {
             const Vec3 n = S::face_normal(wall.shape);
-            const double load = -force_along(w, n), speed = m.speed;
+            const double load = -force_along(w, n, sums), speed = m.speed;
             m.speed = detail::punch_speed(speed, m.pressure * area_[u], dashpot_[u], mass_[u], load, dt);
-            check_chatter(w, m, m.speed - speed, load - m.load, dt);
+            detail::check_chatter(w, set_.name(w), m, m.speed - speed, load - m.load, dt, approach_[u], m.pressure * area_[u]);
             m.load = load;
             m.velocity = m.speed * n;
             m.travel += dt * m.speed;
@@ -181,7 +164,9 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
   const set_type& set() const { return set_; }
   const WallMotionState& motion(int w) const { return motion_.at(static_cast<std::size_t>(w)); }
 
-  WallReport report(int w) const {
+  // sums: as after_step's (a tms::distributed run passes its own; the call is then collective).
+  template <class Sums = LocalStep>
+  WallReport report(int w, Sums&& sums = Sums{}) const {
     WallReport r;
     r.wall = w;
     const std::size_t u = static_cast<std::size_t>(w);
@@ -189,16 +174,16 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     const WallMotionState& m = motion_[u];
     r.displacement = m.displacement;
     r.velocity = m.velocity;
-    r.force = {force_along(w, {1, 0, 0}), force_along(w, {0, 1, 0}), force_along(w, {0, 0, 1})};
-    r.torque = {torque_along(w, {1, 0, 0}), torque_along(w, {0, 1, 0}), torque_along(w, {0, 0, 1})};
-    r.heat_flow = heat_flow(w);
-    r.contacts = contact_count(w);
+    r.force = {force_along(w, {1, 0, 0}, sums), force_along(w, {0, 1, 0}, sums), force_along(w, {0, 0, 1}, sums)};
+    r.torque = {torque_along(w, {1, 0, 0}, sums), torque_along(w, {0, 1, 0}, sums), torque_along(w, {0, 0, 1}, sums)};
+    r.heat_flow = heat_flow(w, sums);
+    r.contacts = contact_count(w, sums);
     r.area = area_[u];
     set_.visit(w, [&](const auto& wall) {
       using S = std::remove_cvref_t<decltype(wall.shape)>;
       r.position = S::reference_point(wall.shape);
       if constexpr (FlatWallGeometry<S>) {
-        r.load = -force_along(w, S::face_normal(wall.shape));
+        r.load = -force_along(w, S::face_normal(wall.shape), sums);
         r.pressure = r.area > 0 ? r.load / r.area : 0.0;
         if (wall.motion.kind == WallMotion::Kind::pressure) {
           r.target_pressure = m.pressure;
@@ -208,9 +193,10 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     });
     return r;
   }
-  std::vector<WallReport> reports() const {
+  template <class Sums = LocalStep>
+  std::vector<WallReport> reports(Sums&& sums = Sums{}) const {
     std::vector<WallReport> out;
-    for (int w = 0; w < static_cast<int>(size()); ++w) out.push_back(report(w));
+    for (int w = 0; w < static_cast<int>(size()); ++w) out.push_back(report(w, sums));
     return out;
   }
 
@@ -320,49 +306,38 @@ class WallSystem<B, Physics, Storage, Walls<G...>> {
     }
     return a.torque;
   }
-  // The particles' force on wall w along the unit vector e [N], and the torque's component along e [N m].
-  double force_along(int w, const Vec3& e) const { return reaction_along(w, e, false); }
-  double torque_along(int w, const Vec3& e) const { return reaction_along(w, e, true); }
-  double reaction_along(int w, const Vec3& e, bool torque) const {
+  // The particles' force on wall w along the unit vector e [N], and the torque's component along e [N m];
+  // sums: how the per-particle parts are summed (tms/core/step_hooks.hpp).
+  template <class Sums = LocalStep>
+  double force_along(int w, const Vec3& e, Sums&& sums = Sums{}) const { return reaction_along(w, e, false, sums); }
+  template <class Sums = LocalStep>
+  double torque_along(int w, const Vec3& e, Sums&& sums = Sums{}) const { return reaction_along(w, e, true, sums); }
+  template <class Sums>
+  double reaction_along(int w, const Vec3& e, bool torque, Sums&& sums) const {
     const action_type* a = raw(action_);
     const std::size_t base = row_base(w);
     const view_type p = view_;
     const Vec3 vw = motion_[static_cast<std::size_t>(w)].velocity;
-    return reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) {
+    return sums.particle_sum(backend_, n_, TMS_LAMBDA(std::size_t i) {
       const action_type& s = a[base + i];
       return dot(torque ? reaction_torque(s, p, i, vw) : reaction(s, p, i, vw), e);
     });
   }
-  double heat_flow(int w) const {
+  template <class Sums = LocalStep>
+  double heat_flow(int w, Sums&& sums = Sums{}) const {
     const action_type* a = raw(action_);
     const std::size_t base = row_base(w);
-    return reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return a[base + i].heat; });
+    return sums.particle_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return a[base + i].heat; });
   }
-  std::size_t contact_count(int w) const {
+  template <class Sums = LocalStep>
+  std::size_t contact_count(int w, Sums&& sums = Sums{}) const {
     const unsigned char* f = raw(flag_);
     const std::size_t base = row_base(w);
     return static_cast<std::size_t>(
-        reduce_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return f[base + i] == wall_live_flag ? 1.0 : 0.0; }));
+        sums.particle_sum(backend_, n_, TMS_LAMBDA(std::size_t i) { return f[base + i] == wall_live_flag ? 1.0 : 0.0; }));
   }
 
  private:
-  // A punch whose speed swings back and forth by more than v_0 / 2 every step, 16 steps in a row, is
-  // unstable (tms/walls/motion.hpp): the run stops with the stiffness it meets and the remedies.
-  void check_chatter(int w, WallMotionState& m, double change, double load_change, double dt) {
-    const std::size_t u = static_cast<std::size_t>(w);
-    const bool swings = change * m.speed_change < 0 && std::fabs(change) > 0.5 * approach_[u];
-    m.chatter = swings ? m.chatter + 1 : 0;
-    m.speed_change = change;
-    if (m.chatter < 16) return;
-    const double stiffness = std::fabs(load_change / (dt * (m.speed - change)));  // |dL| over the last step's travel
-    std::ostringstream s;
-    s << "tms::Simulation: the pressure-controlled wall " << w << " (" << set_.name(w) << ") chatters: its speed swings "
-      << "back and forth by more than half its approach speed every step (now " << m.speed << " m/s). Its contacts "
-      << "are too stiff for its step: it meets K = " << stiffness << " N/m, and a massless punch is stable only while "
-      << "K dt approach_speed < 2 P A. Lower approach_speed below " << m.pressure * area_[u] / (stiffness * dt)
-      << " m/s, or give the punch a mass of at least " << 0.25 * stiffness * dt * dt << " kg (tms/walls/motion.hpp).";
-    throw InstabilityError(s.str());
-  }
   // Wall w where its displacement puts it: its start shape translated (computed from the start every
   // time, so that a resumed run puts it at the same bits as the run that went on).
   template <class S>
