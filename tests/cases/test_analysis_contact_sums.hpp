@@ -9,6 +9,7 @@
 #include "support/approx.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include <tms/analysis/contact_sums.hpp>
 #include <tms/analysis/density.hpp>
@@ -67,6 +68,33 @@ TEST_CASE_TEMPLATE("contact_sums: backend reductions equal the host observables 
   CHECK(local == tms_test::rel(tms::local_solid_fraction(p, recs, d.centre, probe)).epsilon(1e-12));
   CHECK(local > 0.5);
   CHECK(local < 0.8);
+}
+
+TEST_CASE_TEMPLATE("contact_sums: the sums do not depend on which pairs that do not touch the list holds", B,
+                   TMS_TEST_BACKENDS) {
+  // The same state resumed with a skin of a radius and with almost none: the first list holds
+  // thousands of pairs more (past the host backend's reduction chunk of 2048), the sums over contacts keep their
+  // bits (each particle's row summed, then the rows: a listed pair that does not touch adds +0.0). A
+  // system gathered from MPI ranks lists only the pairs that touch or are live, and relies on this.
+  tms_test_sums::FiredBody<B> body;
+  const auto cp = body.sim.checkpoint();
+  const double R = cp.particles.radius[0];
+  auto resumed = [&](double skin) {
+    tms::SimulationConfig cfg = tms_test_sums::FiredBody<B>::config();
+    cfg.skin = skin;
+    return tms::Simulation<B, tms::TmsContact<>>(B{}, cp, body.law, {}, cfg);
+  };
+  const auto wide = resumed(R), narrow = resumed(1e-4 * R);
+  REQUIRE(wide.neighbor_list().pair_count() > 2 * 2048);
+  REQUIRE(wide.neighbor_list().pair_count() > narrow.neighbor_list().pair_count() + 2048);
+  const tms::ContactSums a = tms::contact_sums(wide), b = tms::contact_sums(narrow);
+  CHECK(a.contacts == b.contacts);
+  CHECK(std::memcmp(&a.neck_ratio_sum, &b.neck_ratio_sum, sizeof(double)) == 0);
+  CHECK(std::memcmp(&a.neck_ratio_squared_sum, &b.neck_ratio_squared_sum, sizeof(double)) == 0);
+  const tms::SampleDimensions d = tms::sample_dimensions(wide);
+  const double va = tms::probe_lens_volume(wide, d.centre, 0.3 * d.diameter), vb = tms::probe_lens_volume(narrow, d.centre, 0.3 * d.diameter);
+  CHECK(va > 0);
+  CHECK(std::memcmp(&va, &vb, sizeof(double)) == 0);
 }
 
 TEST_CASE_TEMPLATE("particle_sums: backend reductions equal the host observables of the particles", B, TMS_TEST_BACKENDS) {

@@ -250,11 +250,28 @@ TEST_CASE("Distributed: a short TMS firing with conduction, radiation and convec
   many.run(300);
   const auto cp = many.checkpoint();
   const double heat_content = many.total_heat_content();
-  const auto gathered = many.gather();
+  const auto gathered = many.gather(/*with_contacts=*/true);
   const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
   if (world.root()) {
     CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
     CHECK(same_bits(heat_content, one.total_heat_content()));
+    // The contact observers over the gathered contacts (a list of the touching and live pairs only, not
+    // the one-rank list): the one-rank bits.
+    const tms::ContactSums cs = tms::contact_sums(*gathered), cs1 = tms::contact_sums(one);
+    CHECK(cs.contacts == cs1.contacts);
+    CHECK(same_bits(cs.neck_ratio_sum, cs1.neck_ratio_sum));
+    CHECK(same_bits(cs.neck_ratio_squared_sum, cs1.neck_ratio_squared_sum));
+    CHECK(cs.regimes.sintering == cs1.regimes.sintering);
+    CHECK(cs.regimes.elastic == cs1.regimes.elastic);
+    const tms::SampleDimensions d = tms::sample_dimensions(one);
+    CHECK(same_bits(tms::probe_lens_volume(*gathered, d.centre, 0.3 * d.diameter), tms::probe_lens_volume(one, d.centre, 0.3 * d.diameter)));
+    const tms::ParticleSet p1 = one.particles();
+    const auto recs1 = one.contacts();
+    CHECK(gathered->contacts().size() <= recs1.size());  // the one-rank list may hold pairs that do not touch too
+    const tms::NeckStatistics n = tms::neck_statistics(p1, gathered->contacts()), n1 = tms::neck_statistics(p1, recs1);
+    CHECK(same_bits(n.mean_neck_ratio, n1.mean_neck_ratio));
+    CHECK(same_bits(tms::particle_neck_ratios(p1, gathered->contacts()), tms::particle_neck_ratios(p1, recs1)));
+    CHECK(same_bits(tms::coordination_numbers(p1.size(), gathered->contacts()), tms::coordination_numbers(p1.size(), recs1)));
     // The observers' reductions over the gathered system: the one-rank bits.
     const tms::TemperatureSums T = tms::temperature_sums(*gathered), T1 = tms::temperature_sums(one);
     CHECK(same_bits(T.mean, T1.mean));

@@ -5,7 +5,10 @@
 // than the step (see benchmarks/RESULTS.md).
 //
 // Sums are deterministic (the backends' reduce_sum); they may differ from the host functions' sums in
-// the last bits (another summation order).
+// the last bits (another summation order). The sums over contacts are taken particle by particle, each
+// over its row of the list (row_sum): a listed pair that does not touch adds +0.0, which changes no
+// bit, so the sums depend only on the pairs that touch, not on which others the list holds (when it was
+// last built): a system gathered from MPI ranks (tms/distributed/) gives the same bits.
 #pragma once
 
 #include <cstddef>
@@ -26,6 +29,17 @@ TMS_HD TMS_INLINE double listed_overlap(const View& q, int i, int j) {
   return q.radius[i] + q.radius[j] - norm(q.position[j] - q.position[i]);
 }
 }  // namespace detail
+
+// sum_k f(k) over the pairs k of list l of n particles: each particle's row (its pairs with partners
+// j > i, by j) summed in order, then the rows with the backend's reduce_sum.
+template <class B, class F>
+double row_sum(const B& backend, const PairListView& l, std::size_t n, F f) {
+  return reduce_sum(backend, n, TMS_LAMBDA(std::size_t i) {
+    double s = 0.0;
+    for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) s += f(static_cast<std::size_t>(k));
+    return s;
+  });
+}
 
 struct ContactSums {
   std::size_t particles = 0;
@@ -63,12 +77,12 @@ ContactSums contact_sums(const Sim& sim) {
   s.contacts = static_cast<std::size_t>(reduce_sum(b, np, TMS_LAMBDA(std::size_t k) {
     return detail::listed_overlap(p, l.first[k], l.second[k]) > 0 ? 1.0 : 0.0;
   }));
-  s.neck_ratio_sum = reduce_sum(b, np, TMS_LAMBDA(std::size_t k) {
+  s.neck_ratio_sum = row_sum(b, l, p.size, TMS_LAMBDA(std::size_t k) {
     const int i = l.first[k], j = l.second[k];
     const double d = detail::listed_overlap(p, i, j);
     return d > 0 ? neck_ratio(p.radius[i], p.radius[j], d) : 0.0;
   });
-  s.neck_ratio_squared_sum = reduce_sum(b, np, TMS_LAMBDA(std::size_t k) {
+  s.neck_ratio_squared_sum = row_sum(b, l, p.size, TMS_LAMBDA(std::size_t k) {
     const int i = l.first[k], j = l.second[k];
     const double d = detail::listed_overlap(p, i, j);
     const double x = d > 0 ? neck_ratio(p.radius[i], p.radius[j], d) : 0.0;
@@ -97,7 +111,7 @@ double probe_lens_volume(const Sim& sim, const Vec3& centre, double radius) {
   const PairListView l = sim.neighbor_list().view();
   const Vec3 c = centre;
   const double rp = radius;
-  return reduce_sum(sim.backend(), l.pair_count, TMS_LAMBDA(std::size_t k) {
+  return row_sum(sim.backend(), l, p.size, TMS_LAMBDA(std::size_t k) {
     const int i = l.first[k], j = l.second[k];
     const double d = detail::listed_overlap(p, i, j);
     if (!(d > 0)) return 0.0;

@@ -65,7 +65,7 @@ class DistributedSimulation {
   using storage_type = typename simulation_type::storage_type;
   using physics_type = typename simulation_type::physics_type;
   using constants_type = typename simulation_type::constants_type;
-  using gathered_type = GatheredSystem<B, storage_type, constants_type>;
+  using gathered_type = GatheredSystem<B, storage_type, constants_type, state_type>;
   using records = ParticleRecords<storage_type>;
   using packet = ContactPacket<state_type>;
   using wall_packet = WallPacket<state_type>;
@@ -184,11 +184,21 @@ class DistributedSimulation {
   double ghost_width() const { return width_; }  // [m]
 
   // ---- the whole system on rank 0 (collective; empty or nothing elsewhere) ----------------------
-  // Every particle's every field in global-id order, for observers (tms/distributed/gathered_system.hpp).
-  std::optional<gathered_type> gather() const {
+  // Every particle's every field in global-id order, for observers (tms/distributed/gathered_system.hpp);
+  // with_contacts: also every pair that touches or whose law's state is live (as contacts() lists them).
+  std::optional<gathered_type> gather(bool with_contacts = false) const {
     auto arrays = gather_arrays<B, storage_type>(comm_, backend_, local_->arrays().view(), ids_, owned_, total_);
+    std::vector<ContactRecord<state_type>> contacts;
+    if (with_contacts) {
+      std::vector<packet> mine;
+      for (const auto& c : local_->contacts())
+        if (owned_[c.i] && (c.active || c.overlap > 0)) mine.push_back({ids_[c.i], ids_[c.j], c.overlap, c.state, c.active});
+      contacts = gather_contacts(comm_, mine);
+    }
     if (!comm_.root()) return std::nullopt;
-    return gathered_type(backend_, std::move(arrays), local_->constants());
+    using contacts_type = typename gathered_type::contacts_type;
+    return gathered_type(backend_, std::move(arrays), local_->constants(),
+                         with_contacts ? contacts_type(backend_, std::move(contacts), total_) : contacts_type{});
   }
   ParticleSet particles() const {
     const auto g = gather();

@@ -84,14 +84,14 @@ Migration<State> migrate(const Communicator& comm, const SlabDecomposition& slab
   return m;
 }
 
-// Every rank's live contacts (each pair once over the ranks) on rank 0, by (i, j) as one rank lists
-// them; empty elsewhere. Collective.
+// Every rank's contacts (each pair once over the ranks) on rank 0, by (i, j) as one rank lists them;
+// empty elsewhere. Collective.
 template <class State>
 std::vector<ContactRecord<State>> gather_contacts(const Communicator& comm, const std::vector<ContactPacket<State>>& mine) {
   std::vector<ContactPacket<State>> all = comm.gather(mine);
   std::sort(all.begin(), all.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first < b.first : a.second < b.second; });
   std::vector<ContactRecord<State>> out;
-  for (const auto& c : all) out.push_back({static_cast<int>(c.first), static_cast<int>(c.second), c.overlap, true, c.state});
+  for (const auto& c : all) out.push_back({static_cast<int>(c.first), static_cast<int>(c.second), c.overlap, c.live != 0, c.state});
   return out;
 }
 // Every rank's (particle, wall) contacts of its owned particles on rank 0, in a one-rank Simulation's

@@ -111,6 +111,7 @@ struct ContactPacket {
   long long first, second;
   double overlap;  // delta [m], as the sending rank computed it (ContactStore::records)
   State state;
+  unsigned char live = 1;  // the law's state is live (a gathered touching pair need not be)
 };
 
 // ---- a (particle, wall) contact: the particle's global id and the slot (its particle field unused) --

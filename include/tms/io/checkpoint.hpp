@@ -52,6 +52,18 @@ void put_vector(std::string& out, const std::vector<T>& v) {
   static_assert(std::is_trivially_copyable_v<T>);
   if (!v.empty()) out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
 }
+// The records of a vector with their padding bytes zeroed (a record's padding is whatever the code
+// that made it left there: two runs with the same state, on one rank and on several, then write the
+// same bytes).
+template <class T>
+void put_records(std::string& out, std::vector<T> v) {
+#if defined(__has_builtin)
+#if __has_builtin(__builtin_clear_padding)
+  for (T& r : v) __builtin_clear_padding(&r);
+#endif
+#endif
+  put_vector(out, v);
+}
 
 // Where two signatures first differ, for the message that refuses a checkpoint of another run.
 inline std::string first_difference(const std::string& a, const std::string& b) {
@@ -116,13 +128,13 @@ std::string checkpoint_bytes(const Checkpoint<State>& cp, const std::string& sig
     detail::put(out, std::uint32_t{f.components});
     detail::put_vector(out, f.values);
   }
-  detail::put_vector(out, cp.contacts);
+  detail::put_records(out, cp.contacts);
   detail::put(out, std::uint64_t{sizeof(WallContactRecord<State>)});
   detail::put(out, std::uint64_t{cp.wall_contacts.size()});
-  detail::put_vector(out, cp.wall_contacts);
+  detail::put_records(out, cp.wall_contacts);
   detail::put(out, std::uint64_t{sizeof(WallMotionState)});
   detail::put(out, std::uint64_t{cp.walls.size()});
-  detail::put_vector(out, cp.walls);
+  detail::put_records(out, cp.walls);
   out += blob;
   detail::put(out, detail::fnv1a(out.data(), out.size()));
   return out;

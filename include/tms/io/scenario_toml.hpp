@@ -200,6 +200,21 @@ inline Scenario read_scenario(const std::filesystem::path& path, Scenario base =
   return base;
 }
 
+// Reads a scenario from TOML text (a resolved scenario that another process made, tms-fire under mpirun)
+// over the defaults and checks it; `where` names it in messages.
+inline Scenario parse_scenario(std::string_view text, const std::string& where, Scenario base = {}) {
+  toml::table root;
+  try {
+    root = toml::parse(text, where);
+  } catch (const toml::parse_error& e) {
+    throw ScenarioError(where + ":" + std::to_string(e.source().begin.line) + ":" + std::to_string(e.source().begin.column) +
+                        ": TOML syntax error: " + std::string(e.description()));
+  }
+  apply_scenario_table(base, root, where);
+  validate_scenario(base, where);
+  return base;
+}
+
 // Applies one "section.key=value" override; the value is TOML (a bare word is taken as a string).
 inline void apply_override(Scenario& s, std::string_view assignment) {
   const std::string where = "--set " + std::string(assignment);

@@ -1,6 +1,7 @@
 // tms/io/vtk.hpp: ParaView output. One VTK XML UnstructuredGrid (.vtu) per snapshot, particles as
 // vertex cells with point data, in plain ASCII (the simplest format every VTK reader accepts), plus a
-// .pvd collection listing the snapshots with their times. In ParaView: open the .pvd, apply a Glyph
+// .pvd collection listing the snapshots with their times; a run over MPI ranks writes one .vtu piece per
+// rank and a .pvtu that joins them (pvtu_text). In ParaView: open the .pvd, apply a Glyph
 // filter (sphere, scale by "radius", factor 2) to see spheres. Host only; files written atomically.
 #pragma once
 
@@ -25,6 +26,7 @@ struct VtuFields {
   std::vector<double> coordination;  // contacts with delta > 0
   std::vector<double> neck_ratio;    // mean r_c/R of the particle's contacts
   std::vector<std::pair<std::string, std::vector<double>>> extra;  // any further scalar fields
+  bool material = false;  // write the material ids even where all are 0 (the pieces of one .pvtu list the same arrays)
 };
 
 namespace detail {
@@ -99,7 +101,7 @@ inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
     }
   });
   // The material ids where there is more than one (a body of two powders).
-  if (p.material.size() == n && std::any_of(p.material.begin(), p.material.end(), [](int m) { return m != 0; }))
+  if (p.material.size() == n && (f.material || std::any_of(p.material.begin(), p.material.end(), [](int m) { return m != 0; })))
     detail::vtu_scalars(out, "material", "Int32", n, [&](std::size_t i) { return p.material[i]; });
   if (f.coordination.size() == n)
     detail::vtu_scalars(out, "coordination", "Float64", n, [&](std::size_t i) { return f.coordination[i]; });
@@ -133,6 +135,24 @@ inline std::string vtu_text(const ParticleSet& p, const VtuFields& f = {}) {
 
 inline void write_vtu(const std::filesystem::path& path, const ParticleSet& p, const VtuFields& f = {}) {
   write_file_atomic(path, vtu_text(p, f));
+}
+
+// A parallel snapshot (.pvtu): the pieces (.vtu file names relative to the .pvtu, each written by
+// vtu_text with the same arrays) as one data set; the arrays are declared as in `piece_text`, any one of
+// the pieces' texts.
+inline std::string pvtu_text(const std::string& piece_text, const std::vector<std::string>& pieces) {
+  std::string out = "<?xml version=\"1.0\"?>\n<VTKFile type=\"PUnstructuredGrid\" version=\"0.1\" byte_order=\"LittleEndian\">\n";
+  out += "  <PUnstructuredGrid GhostLevel=\"0\">\n    <PPointData Scalars=\"temperature\">\n";
+  const std::size_t data = piece_text.find("<PointData"), end = piece_text.find("</PointData>");
+  if (data == std::string::npos || end == std::string::npos) throw std::invalid_argument("pvtu: the piece has no point data");
+  for (std::size_t at = piece_text.find("<DataArray", data); at < end; at = piece_text.find("<DataArray", at + 1)) {
+    const std::size_t close = piece_text.find(" format=", at);  // type, Name and NumberOfComponents come first
+    out += "      <PDataArray" + piece_text.substr(at + 10, close - at - 10) + "/>\n";
+  }
+  out += "    </PPointData>\n    <PPoints>\n      <PDataArray type=\"Float64\" NumberOfComponents=\"3\"/>\n    </PPoints>\n";
+  for (const auto& name : pieces) out += "    <Piece Source=\"" + name + "\"/>\n";
+  out += "  </PUnstructuredGrid>\n</VTKFile>\n";
+  return out;
 }
 
 // A .pvd collection: (time, file name relative to the .pvd, part) per snapshot. Files of one time with
