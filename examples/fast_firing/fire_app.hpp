@@ -14,6 +14,7 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -38,6 +39,9 @@
 #include "fire_report.hpp"
 #include "fire_state.hpp"
 #include "fire_walls.hpp"
+#if defined(TMS_FIRE_WITH_MPI)
+#include "fire_mpi.hpp"
+#endif
 
 namespace fire {
 
@@ -85,16 +89,62 @@ void check_read_body(const Sim& sim, const std::string& file) {
   }
 }
 
-// `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
-// scenario.resolved.toml and hashed into the checkpoint signature. WithWalls: the scenario's [[walls]]
-// (fire_walls.hpp), with Powders = 2 and the walls' two materials after the powders'.
-template <class B, class Props, int Powders, bool WithWalls = false>
-int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
-  static_assert(!WithWalls || Powders == 2, "fire::run_with: a run with walls has the law table of two powders and two walls");
+// The model of a run, the same on every rank: the heat parameters, the config, the law table and the
+// walls, from the resolved scenario, its plan (dt, the thermal scaling) and what the green body (or the
+// checkpoint) fixed: the furnace temperature at the start, the walls' placement.
+template <class Props, int Powders, bool WithWalls>
+struct Model {
+  static_assert(!WithWalls || Powders == 2, "fire::Model: a run with walls has the law table of two powders and two walls");
   using Heat = HeatModel<PropertiesOf<Props, Powders>>;
   using Materials = tms::Materials<WithWalls ? Powders + wall_material_slots : Powders>;
-  using Sim = std::conditional_t<WithWalls, tms::Simulation<B, Law, Heat, Materials, HeatIntegration, WallShapes>,
-                                 tms::Simulation<B, Law, Heat, Materials, HeatIntegration>>;
+  template <class B>
+  using simulation = std::conditional_t<WithWalls, tms::Simulation<B, Law, Heat, Materials, HeatIntegration, WallShapes>,
+                                        tms::Simulation<B, Law, Heat, Materials, HeatIntegration>>;
+  typename Heat::Params heat;
+  tms::SimulationConfig cfg;
+  std::conditional_t<WithWalls, tms::PairTable<Law::Params, 2 + wall_material_slots>, tms::PairTable<Law::Params, Powders>> law;
+  FireWallSet walls;  // empty without walls
+
+  Model(const tms::Scenario& sc, const Plan& plan, double environment_temperature, const std::vector<double>& placement)
+      : heat(make_heat<Props, Powders>(sc, plan.scaling)) {
+    cfg.time_step = plan.dt;
+    cfg.density = sc.material.density;
+    if constexpr (Powders == 2) cfg.material_densities = {sc.material.density, sc.powder2.density};
+    if constexpr (WithWalls) cfg.material_densities = {sc.material.density, sc.powder2.density, sc.material.density, sc.material.density};
+    cfg.mass_scale = sc.scaling.mass_scale;
+    cfg.skin = sc.time.skin;
+    cfg.check_heat_stability = false;  // check_heat_step: the same check, with advice in the scenario's keys
+    cfg.profile_interval = 100;        // the heat sub-steps' share of the step time, for the report
+    cfg.environment_temperature = environment_temperature;
+    if constexpr (WithWalls) {
+      law = make_wall_laws(sc);
+      walls = make_walls(sc, placement);
+    } else {
+      law = make_laws<Powders>(sc);
+    }
+  }
+  // Sim(lead..., law, heat, cfg[, walls]): lead is (backend, a ParticleSet or a Checkpoint), with a
+  // communicator first for a DistributedSimulation.
+  template <class Sim, class... Lead>
+  Sim make(const Lead&... lead) const {
+    if constexpr (WithWalls) return Sim(lead..., law, heat, cfg, walls);
+    else return Sim(lead..., law, heat, cfg);
+  }
+};
+
+// `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
+// scenario.resolved.toml and hashed into the checkpoint signature. WithWalls: the scenario's [[walls]]
+// (fire_walls.hpp), with Powders = 2 and the walls' two materials after the powders'. Built with MPI,
+// the Sim is the distributed one (fire_mpi.hpp), which the other ranks serve.
+template <class B, class Props, int Powders, bool WithWalls = false>
+int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
+  using M = Model<Props, Powders, WithWalls>;
+  using Heat = typename M::Heat;
+#if defined(TMS_FIRE_WITH_MPI)
+  using Sim = mpi::Firing<typename mpi::distributed_of<typename M::template simulation<B>>::type>;
+#else
+  using Sim = typename M::template simulation<B>;
+#endif
   std::ostream& err = *opt.err;
   const bool resuming = !opt.resume_dir.empty();
 
@@ -147,31 +197,17 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   plan.pores = st.pores.size();
   plan.numerical_diameter = st.numerical_diameter;
   plan.scaling = sc.thermal_scaling(plan.numerical_diameter);
-  const auto heat = make_heat<Props, Powders>(sc, plan.scaling);
-  tms::SimulationConfig cfg;
-  cfg.time_step = plan.dt;
-  cfg.density = sc.material.density;
-  if constexpr (Powders == 2) cfg.material_densities = {sc.material.density, sc.powder2.density};
-  if constexpr (WithWalls) cfg.material_densities = {sc.material.density, sc.powder2.density, sc.material.density, sc.material.density};
-  cfg.mass_scale = sc.scaling.mass_scale;
-  cfg.skin = sc.time.skin;
-  cfg.check_heat_stability = false;  // check_heat_step: the same check, with advice in the scenario's keys
-  cfg.profile_interval = 100;        // the heat sub-steps' share of the step time, for the report
   const tms::FurnaceProgram furnace = make_furnace(sc);
-  cfg.environment_temperature = furnace.temperature(resuming ? cp.time : 0.0);
   if constexpr (WithWalls)  // placed on the green body at the start; a resumed run's as they were placed
     if (!resuming) st.wall_placement = place_walls(sc, green, plan.unscaled_radius, opt.scenario_file);
-  Sim sim = [&]() -> Sim {
-    if constexpr (WithWalls) {
-      const FireWallSet walls = make_walls(sc, st.wall_placement);
-      if (!resuming) check_walls_at_start(sc, walls, green, plan.dt, cfg.max_step_displacement, opt.scenario_file);
-      const auto law = make_wall_laws(sc);
-      return resuming ? Sim(backend, cp, law, heat, cfg, walls) : Sim(backend, green, law, heat, cfg, walls);
-    } else {
-      const auto law = make_laws<Powders>(sc);
-      return resuming ? Sim(backend, cp, law, heat, cfg) : Sim(backend, green, law, heat, cfg);
-    }
-  }();
+  const M model(sc, plan, furnace.temperature(resuming ? cp.time : 0.0), st.wall_placement);
+  const auto& heat = model.heat;
+  if constexpr (WithWalls)
+    if (!resuming) check_walls_at_start(sc, model.walls, green, plan.dt, model.cfg.max_step_displacement, opt.scenario_file);
+#if defined(TMS_FIRE_WITH_MPI)
+  mpi::send_setup({resuming, st.numerical_diameter, model.cfg.environment_temperature, st.wall_placement});
+#endif
+  Sim sim = resuming ? model.template make<Sim>(backend, cp) : model.template make<Sim>(backend, green);
   sim.set_environment([furnace](double t) { return furnace.temperature(t); });
   if (!resuming && !generated) check_read_body(sim, sc.sample.file);
   check_heat_step<Heat>(sim, heat, sc, plan.scaling, sim.environment_temperature());
@@ -209,17 +245,47 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
 // The simulation's type from the scenario: the properties (alumina correlations or constants), one
 // powder or two ([powder2] volume_fraction > 0: tms::Materials<2>), and walls or none ([[walls]]:
 // tms::Materials<4>, fire_walls.hpp).
+// f.template operator()<Props, Powders, WithWalls>() for the scenario's model.
+template <class F>
+int with_model(const tms::Scenario& sc, F&& f) {
+  using Alumina = tms::AluminaProperties;
+  using Constant = tms::ConstantProperties;
+  const bool constant = sc.material.properties == "constant", two = sc.powder2.volume_fraction > 0;
+  if (!sc.walls.empty()) return constant ? f.template operator()<Constant, 2, true>() : f.template operator()<Alumina, 2, true>();
+  if (constant) return two ? f.template operator()<Constant, 2, false>() : f.template operator()<Constant, 1, false>();
+  return two ? f.template operator()<Alumina, 2, false>() : f.template operator()<Alumina, 1, false>();
+}
 template <class B>
 int run_backend(const B& backend, const Options& opt, const tms::Scenario& sc, const std::string& resolved) {
-  if (!sc.walls.empty())
-    return sc.material.properties == "constant" ? run_with<B, tms::ConstantProperties, 2, true>(backend, opt, sc, resolved)
-                                                : run_with<B, tms::AluminaProperties, 2, true>(backend, opt, sc, resolved);
-  const bool two = sc.powder2.volume_fraction > 0;
-  if (sc.material.properties == "constant")
-    return two ? run_with<B, tms::ConstantProperties, 2>(backend, opt, sc, resolved)
-               : run_with<B, tms::ConstantProperties, 1>(backend, opt, sc, resolved);
-  return two ? run_with<B, tms::AluminaProperties, 2>(backend, opt, sc, resolved)
-             : run_with<B, tms::AluminaProperties, 1>(backend, opt, sc, resolved);
+  return with_model(sc, [&]<class Props, int Powders, bool WithWalls>() {
+    return run_with<B, Props, Powders, WithWalls>(backend, opt, sc, resolved);
+  });
 }
+
+#if defined(TMS_FIRE_WITH_MPI)
+// A rank > 0's part of run_with: the same model from rank 0's setup (or quit before it), its part of
+// the DistributedSimulation, then rank 0's orders until quit; returns rank 0's exit code.
+template <class B, class Props, int Powders, bool WithWalls>
+int serve_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
+  using M = Model<Props, Powders, WithWalls>;
+  using D = typename mpi::distributed_of<typename M::template simulation<B>>::type;
+  const mpi::Order o = mpi::next_order();
+  if (o.command != mpi::Command::setup) return o.code;
+  const mpi::Setup setup = mpi::receive_setup();
+  Plan plan = schedule(sc);
+  plan.scaling = sc.thermal_scaling(setup.numerical_diameter);
+  const M model(sc, plan, setup.environment_temperature, setup.wall_placement);
+  std::optional<D> d;
+  try {  // what rank 0 passes is read; a failure here is every rank's
+    if (setup.resuming) d.emplace(model.template make<D>(mpi::world(), backend, tms::Checkpoint<State>{}));
+    else d.emplace(model.template make<D>(mpi::world(), backend, tms::ParticleSet{}));
+  } catch (...) {
+    return mpi::wait_for_quit();
+  }
+  const tms::FurnaceProgram furnace = make_furnace(sc);
+  d->set_environment([furnace](double t) { return furnace.temperature(t); });
+  return mpi::serve(*d, output_dir(opt));
+}
+#endif
 
 }  // namespace fire

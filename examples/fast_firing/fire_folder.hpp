@@ -55,7 +55,8 @@ inline std::string wall_snapshot_name(std::size_t step) {
 }
 
 // Whether `name` is a file a tms-fire run writes: scenario.resolved.toml, the tables, the checkpoint,
-// the PVD index, snapshots particles_<digits>.vtu/.csv and walls_<digits>.vtp, and the plots (fig<digits>_<words>.png,
+// the PVD index, snapshots particles_<digits>.vtu/.csv/.pvtu (and the pieces particles_<digits>_<digits>.vtu
+// of a run under mpirun) and walls_<digits>.vtp, and the plots (fig<digits>_<words>.png,
 // necks.png) of scripts/plot_fire.py.
 inline bool is_run_file(const std::string& name) {
   const RunState state;
@@ -69,8 +70,10 @@ inline bool is_run_file(const std::string& name) {
   auto digits = [](std::string_view s) {
     return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
   };
-  if (n.starts_with("particles_") && (n.ends_with(".vtu") || n.ends_with(".csv")))
-    return digits(n.substr(10, n.size() - 14));
+  if (n.starts_with("particles_") && (n.ends_with(".vtu") || n.ends_with(".csv")))  // a piece: particles_<step>_<rank>.vtu
+    return digits(n.substr(10, n.size() - 14)) ||
+           (n.ends_with(".vtu") && n.size() > 19 && digits(n.substr(10, 9)) && n[19] == '_' && digits(n.substr(20, n.size() - 24)));
+  if (n.starts_with("particles_") && n.ends_with(".pvtu")) return digits(n.substr(10, n.size() - 15));
   if (n.starts_with("walls_") && n.ends_with(".vtp")) return digits(n.substr(6, n.size() - 10));
   if (n.starts_with("fig") && n.ends_with(".png")) {
     const std::string_view mid = n.substr(3, n.size() - 7);

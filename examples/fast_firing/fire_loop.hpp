@@ -9,6 +9,7 @@
 // (RunState) travels in the checkpoint, so `--resume DIR` continues bit-identically.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <ostream>
@@ -182,8 +183,15 @@ class FiringRun {
     st_.histograms.rows() += histograms;
     st_.section.rows() += section;
     if (what.vtu) {
-      const std::string name = snapshot_name(step, "vtu");
-      writer_.submit([path = dir_ / name, p, f = std::move(fields)] { tms::write_vtu(path, p, f); });
+      std::string name;
+      if constexpr (requires { sim_.write_pieces(dir_, step, true); }) {  // under mpirun: a piece per rank, a .pvtu
+        name = snapshot_name(step, "pvtu");
+        const bool material = std::any_of(p.material.begin(), p.material.end(), [](int m) { return m != 0; });
+        writer_.submit([path = dir_ / name, text = sim_.write_pieces(dir_, step, material)] { tms::write_file_atomic(path, text); });
+      } else {
+        name = snapshot_name(step, "vtu");
+        writer_.submit([path = dir_ / name, p, f = std::move(fields)] { tms::write_vtu(path, p, f); });
+      }
       st_.snapshots.push_back({t, name});
       if constexpr (Sim::has_walls) {  // the walls where they are now, part 1 of the same time in the PVD
         const std::string walls = wall_snapshot_name(step);

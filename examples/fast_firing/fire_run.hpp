@@ -70,12 +70,22 @@ inline tms::Scenario resolve_scenario(const Options& opt) {
   return s;
 }
 
-// Runs the application; never throws: errors are a message on opt.err and a non-zero code.
-inline int run(const Options& opt) {
+// Runs the application on this process (rank 0 under mpirun); never throws: errors are a message on
+// opt.err and a non-zero code.
+inline int run_here(const Options& opt) {
   try {
     check_options(opt);
     const tms::Scenario sc = resolve_scenario(opt);
     const std::string resolved = tms::scenario_to_toml(sc);
+#if defined(TMS_FIRE_WITH_MPI)
+    if (opt.backend == "cuda" && mpi::world().size() > 1)
+      throw tms::ScenarioError("--backend cuda: not under mpirun with more than one rank (the distributed layer runs host ranks "
+                               "only, docs/distributed.md); use --backend openmp, or one rank");
+    if (opt.backend != "cuda") {  // the other ranks take the scenario (and serve the run)
+      mpi::order(mpi::Command::scenario);
+      (void)mpi::world().broadcast(resolved);
+    }
+#endif
     if (opt.backend == "cuda") {
 #if defined(TMS_FIRE_WITH_CUDA)
       return run_cuda(opt, sc, resolved);
@@ -92,6 +102,37 @@ inline int run(const Options& opt) {
     *opt.err << "tms-fire: " << e.what() << "\n";
     return exit_error;
   }
+}
+
+#if defined(TMS_FIRE_WITH_MPI)
+// A rank > 0 under mpirun: rank 0's resolved scenario, then its part of the run (fire_mpi.hpp); returns
+// rank 0's exit code. It prints nothing.
+inline int serve(const Options& opt) {
+  const mpi::Order o = mpi::next_order();
+  if (o.command != mpi::Command::scenario) return o.code;
+  const std::string resolved = mpi::world().broadcast(std::string());
+  try {
+    const tms::Scenario sc = tms::parse_scenario(resolved, "the scenario from rank 0");
+    return with_model(sc, [&]<class Props, int Powders, bool WithWalls>() {
+      return serve_with<tms::OpenMP, Props, Powders, WithWalls>(tms::OpenMP{opt.threads}, opt, sc);
+    });
+  } catch (...) {  // cannot be: rank 0 read it; wait for its word
+    return mpi::wait_for_quit();
+  }
+}
+#endif
+
+// Runs the application: fire::run_here; under mpirun (built with MPI) on rank 0, while the other ranks
+// serve it, which rank 0's exit code ends.
+inline int run(const Options& opt) {
+#if defined(TMS_FIRE_WITH_MPI)
+  if (!mpi::root()) return serve(opt);
+  const int code = run_here(opt);
+  mpi::order(mpi::Command::quit, code);
+  return code;
+#else
+  return run_here(opt);
+#endif
 }
 
 }  // namespace fire

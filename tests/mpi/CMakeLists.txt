@@ -8,12 +8,35 @@ tms_target_warnings(tms_tests_mpi)
 
 # Open MPI refuses more ranks than cores, and root, unless told (CI runs as root on 2 cores); other
 # MPIs ignore these variables.
-set(_tms_mpi_environment "OMP_NUM_THREADS=1" "OMPI_MCA_rmaps_base_oversubscribe=1" "OMPI_ALLOW_RUN_AS_ROOT=1"
-    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+set(TMS_MPI_TEST_ENVIRONMENT "OMP_NUM_THREADS=1" "OMPI_MCA_rmaps_base_oversubscribe=1" "OMPI_ALLOW_RUN_AS_ROOT=1"
+    "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1" CACHE INTERNAL "the MPI tests' environment")
 foreach(_ranks 1 2 3 4)
   add_test(NAME tms_tests_mpi_np${_ranks}
            COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_ranks} ${MPIEXEC_PREFLAGS}
                    $<TARGET_FILE:tms_tests_mpi> ${MPIEXEC_POSTFLAGS})
   set_tests_properties(tms_tests_mpi_np${_ranks} PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 900
-                       ENVIRONMENT "${_tms_mpi_environment}")
+                       ENVIRONMENT "${TMS_MPI_TEST_ENVIRONMENT}")
 endforeach()
+
+# tms-fire under mpiexec (fire_mpi.cpp): 1 and 3 ranks give the same bytes, the .pvtu pieces, a 2-rank
+# run stopped by SIGTERM to one rank and resumed on 3, bad input. Registered once tms-fire's target
+# exists (examples/ is configured after tests/).
+add_executable(tms_fire_mpi fire_mpi.cpp)
+target_include_directories(tms_fire_mpi PRIVATE "${PROJECT_SOURCE_DIR}/tests/app")
+target_link_libraries(tms_fire_mpi PRIVATE tms::tms)
+tms_target_warnings(tms_fire_mpi)
+set(TMS_PLAIN_FIRE "${PROJECT_SOURCE_DIR}/build/bin/tms-fire" CACHE FILEPATH
+    "a tms-fire built without MPI that tms_fire_mpi compares with (where it exists)")
+function(tms_add_fire_mpi_test)
+  if(NOT TARGET tms_example_fast_firing)
+    message(STATUS "tms-fire is not built: its MPI test is skipped")
+    return()
+  endif()
+  # The host build's tms-fire (the test command's build/, as CI makes it before this one), compared with
+  # where it exists.
+  add_test(NAME tms_fire_mpi
+           COMMAND tms_fire_mpi ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:tms_example_fast_firing> "${PROJECT_BINARY_DIR}/tests/mpi/fire"
+                   "${TMS_PLAIN_FIRE}")
+  set_tests_properties(tms_fire_mpi PROPERTIES LABELS mpi PROCESSORS 2 TIMEOUT 900 ENVIRONMENT "${TMS_MPI_TEST_ENVIRONMENT}")
+endfunction()
+cmake_language(DEFER DIRECTORY "${PROJECT_SOURCE_DIR}" CALL tms_add_fire_mpi_test)
