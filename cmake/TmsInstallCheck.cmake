@@ -1,12 +1,12 @@
 # Run by ctest (test tms_install_consumer): installs this build into a fresh prefix, then configures,
 # builds and runs tests/install as an outside project would, with only that prefix to find tms in:
 # tms_consumer (no optional component), and, for each optional component this build has, the program
-# that asks for it (tms_consumer_benchmark on a packed bed written here, tms_consumer_toml); then, if
+# that asks for it (tms_consumer_benchmark on a packed bed written here, tms_consumer_toml, tms_consumer_mpi); then, if
 # TMS_EXAMPLE_SOURCE_DIR is given, examples/custom_model as a project of its own (a model composed
 # outside the library, and its benchmark where the component benchmark is there).
 # Inputs (-D): TMS_BUILD_DIR, TMS_CONSUMER_SOURCE_DIR, TMS_WORK_DIR, TMS_CONFIG, TMS_GENERATOR,
-# TMS_CXX_COMPILER, TMS_CXX_LAUNCHER (may be empty), TMS_COMPONENTS (comma-separated: benchmark, toml;
-# may be empty).
+# TMS_CXX_COMPILER, TMS_CXX_LAUNCHER (may be empty), TMS_COMPONENTS (comma-separated: benchmark, toml,
+# mpi; may be empty).
 cmake_minimum_required(VERSION 3.21)  # script mode: this version's policies (IN_LIST)
 include("${CMAKE_CURRENT_LIST_DIR}/TmsScriptArguments.cmake")
 tms_require_arguments(TmsInstallCheck.cmake
@@ -39,8 +39,8 @@ endif()
 string(REPLACE "," ";" _components "${TMS_COMPONENTS}")
 set(_with "")
 foreach(_component IN LISTS _components)
-  if(NOT _component MATCHES "^(benchmark|toml)$")
-    message(FATAL_ERROR "install check: TMS_COMPONENTS=${TMS_COMPONENTS}: allowed: benchmark, toml")
+  if(NOT _component MATCHES "^(benchmark|toml|mpi)$")
+    message(FATAL_ERROR "install check: TMS_COMPONENTS=${TMS_COMPONENTS}: allowed: benchmark, toml, mpi")
   endif()
   string(TOUPPER "${_component}" _upper)
   list(APPEND _with "-DTMS_CONSUMER_WITH_${_upper}=ON")
@@ -103,6 +103,10 @@ if("benchmark" IN_LIST _components)
 endif()
 if("toml" IN_LIST _components)
   tms_run(tms_consumer_toml "read back.*refused with the key named")
+endif()
+if("mpi" IN_LIST _components)  # one rank, started without mpiexec (MPI's singleton start)
+  set(ENV{OMP_NUM_THREADS} 1)
+  tms_run(tms_consumer_mpi "distributed two-sphere collision on 1 rank.*the same bits as")
 endif()
 
 # examples/custom_model, configured and built as its own project against the same prefix.

@@ -73,6 +73,21 @@ if(TMS_INSTALL)
       "-DTMS_COMPONENTS=${_tms_consumer_components}"
       -P "${PROJECT_SOURCE_DIR}/cmake/TmsInstallCheck.cmake")
   set_tests_properties(tms_install_consumer PROPERTIES LABELS install PROCESSORS ${TMS_TEST_THREADS})
+  if(TARGET tms::mpi)  # the component mpi alone, in the MPI workflow (label mpi)
+    add_test(NAME tms_install_consumer_mpi
+      COMMAND "${CMAKE_COMMAND}"
+        "-DTMS_BUILD_DIR=${PROJECT_BINARY_DIR}"
+        "-DTMS_CONSUMER_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/install"
+        "-DTMS_WORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install-check-mpi"
+        "-DTMS_CONFIG=$<CONFIG>"
+        "-DTMS_GENERATOR=${CMAKE_GENERATOR}"
+        "-DTMS_CXX_COMPILER=${CMAKE_CXX_COMPILER}"
+        "-DTMS_CXX_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}"
+        "-DTMS_COMPONENTS=mpi"
+        -P "${PROJECT_SOURCE_DIR}/cmake/TmsInstallCheck.cmake")
+    set_tests_properties(tms_install_consumer_mpi PROPERTIES LABELS "install;mpi" PROCESSORS 2
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
 endif()
 
 # Programs shown in the docs are the files that are built and run, byte for byte.
