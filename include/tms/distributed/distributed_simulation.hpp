@@ -360,35 +360,14 @@ class DistributedSimulation {
       for (std::size_t w = 0; w < wall_velocity_.size(); ++w)
         if (wall_velocity_[w]) local_->walls().set_velocity(static_cast<int>(w), *wall_velocity_[w]);
     if constexpr (simulation_type::heat_substepped) local_->restore_heat_substeps(substeps);
-    plan_ghosts();
+    ghosts_.plan(backend_, decomposition_, to_host(backend_, local_->arrays().position), owned_, comm_.rank());
+    stats_.owned = ghosts_.owned(), stats_.ghosts = ghosts_.ghosts();
+    stats_.ghost_bytes_per_step = ghosts_.bytes_per_refresh();
     rebuild_due_ = false;
     ++stats_.redistributions;
     if constexpr (physics_type::heat_checked)  // as a Simulation: at the start, and at rebuilds unless sub-stepped
       if (config_.check_heat_stability && (first_start || !simulation_type::heat_substepped)) check_heat_step();
   }
-
-  void plan_ghosts() {
-    const int ranks = comm_.size(), me = comm_.rank();
-    std::vector<std::vector<int>> send(ranks), receive(ranks);
-    const std::vector<Vec3> x = to_host(backend_, local_->arrays().position);
-    int first = 0, last = 0;
-    stats_.owned = stats_.ghosts = 0;
-    for (std::size_t k = 0; k < ids_.size(); ++k) {
-      const double a = along(x[k], axis_);
-      if (owned_[k]) {
-        ++stats_.owned;
-        decomposition_.holders(a, first, last);
-        for (int r = first; r < last; ++r)
-          if (r != me) send[r].push_back(static_cast<int>(k));
-      } else {
-        ++stats_.ghosts;
-        receive[decomposition_.owner(a)].push_back(static_cast<int>(k));
-      }
-    }
-    ghosts_.plan(backend_, send, receive);
-    stats_.ghost_bytes_per_step = ghosts_.bytes_per_refresh();
-  }
-
 
   Communicator comm_;
   B backend_;

@@ -19,6 +19,7 @@
 #include "tms/core/particle_arrays.hpp"
 #include "tms/distributed/communicator.hpp"
 #include "tms/distributed/particle_records.hpp"
+#include "tms/distributed/slab_decomposition.hpp"
 
 namespace tms::distributed {
 
@@ -78,6 +79,27 @@ class GhostExchange {
     temperature_.size(send_offset_, receive_offset_, temperature_packer::width);
   }
 
+  // The plan of a rank `me` under `slabs`: each owned particle (owned[k], at x[k]) to every other rank
+  // that holds it, each ghost from its owner.
+  void plan(const B& backend, const SlabDecomposition& slabs, const std::vector<Vec3>& x, const std::vector<unsigned char>& owned,
+            int me) {
+    std::vector<std::vector<int>> send(static_cast<std::size_t>(slabs.ranks())), receive(send.size());
+    int first = 0, last = 0;
+    owned_ = 0;
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const double a = along(x[k], slabs.axis());
+      if (owned[k]) {
+        ++owned_;
+        slabs.holders(a, first, last);
+        for (int r = first; r < last; ++r)
+          if (r != me) send[static_cast<std::size_t>(r)].push_back(static_cast<int>(k));
+      } else {
+        receive[static_cast<std::size_t>(slabs.owner(a))].push_back(static_cast<int>(k));
+      }
+    }
+    plan(backend, send, receive);
+  }
+
   // Sends the owned particles' state and overwrites the ghosts with their owners'. Collective over the
   // peers of the plan.
   template <class View>
@@ -93,6 +115,7 @@ class GhostExchange {
 
   const std::vector<int>& peers() const { return peers_; }
   std::size_t ghosts() const { return receive_index_.size(); }
+  std::size_t owned() const { return owned_; }  // owned particles, by the last plan from slabs
   std::size_t sent() const { return send_index_.size(); }
   // Bytes one refresh sends from this rank.
   std::size_t bytes_per_refresh() const { return send_index_.size() * width * sizeof(double); }
@@ -133,6 +156,7 @@ class GhostExchange {
   std::vector<std::size_t> send_offset_, receive_offset_;
   vec<int> send_index_, receive_index_;
   Channel full_, temperature_;
+  std::size_t owned_ = 0;
 };
 
 }  // namespace tms::distributed
