@@ -5,6 +5,8 @@
 //     contact with the alumina correlations, dt = 1e-3 s, S_m = 1.8e19;
 //   BM_TmsStep_TmsContact{Gather,Fused}_FloatOutputs: the same with the second storage layout
 //     (tms::SoAFloatOutputs: force, torque and heat flow kept in single precision);
+//   BM_TmsStep_TmsContactGather_HeatSubsteps: the gather step with heat on its own clock (tms::HeatSubsteps<32>,
+//     as tms-fire runs it): the pass stores each contact's conductance, the heat step follows;
 //   BM_RebuildCheck_VerletList: the largest-displacement reduction that decides a rebuild (every step);
 //   BM_PairPass_TmsContact, BM_GatherPass_Leapfrog: the two passes of the gather schedule;
 //   BM_FusedPass_TmsContact: the one pass of the fused schedule;
@@ -43,6 +45,7 @@
 #include "tms/core/schedule.hpp"
 #include "tms/core/simulation.hpp"
 #include "tms/thermal/conduction.hpp"
+#include "tms/thermal/heat_integration.hpp"
 #include "tms/thermal/heat_model.hpp"
 #include "tms/thermal/properties.hpp"
 
@@ -92,7 +95,7 @@ typename Law::Params law_params() {
 // SkinPercent: the Verlet skin in % of the largest radius (0: the library's default, 25 %). Law and
 // Heat: the step's physics (the TMS law with conduction unless a breakdown variant takes a part out).
 template <class B, class Schedule, Phase phase, int SkinPercent = 0, class Law = TmsLaw, class Heat = TmsHeat,
-          class Storage = tms::SoA<>>
+          class Storage = tms::SoA<>, class HeatIntegration = tms::HeatInPairPass>
 void tms_step(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const int threads = static_cast<int>(state.range(1));
@@ -120,7 +123,7 @@ void tms_step(benchmark::State& state) {
     config.skin = 0.01 * SkinPercent * rmax;
   }
   const B backend = tms::bench::backend_with<B>(threads);
-  using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule, Storage>;
+  using Sim = tms::Simulation<B, Law, Heat, tms::Leapfrog, tms::VerletSearch, Schedule, Storage, HeatIntegration>;
   Sim sim(backend, bed, law, heat, config);
   if constexpr (phase == Phase::step) {
     tms::bench::time_steps(state, sim, 1);
@@ -142,6 +145,7 @@ void tms_step(benchmark::State& state) {
     state.counters["contacts_elastic"] = static_cast<double>(regimes.elastic);
     state.counters["contacts_sintering"] = static_cast<double>(regimes.sintering + regimes.sintering_repulsion);
   }
+  if constexpr (Sim::heat_substepped) state.counters["heat_substeps_per_step"] = sim.heat_substeps().mean();
   state.counters["bytes_per_particle"] = static_cast<double>(sim.memory_bytes()) / static_cast<double>(n);
   state.counters["neighbor_builds"] = static_cast<double>(sim.neighbor_builds());
   state.counters["steps"] = static_cast<double>(sim.step_count());
@@ -176,6 +180,10 @@ inline const bool registered = [] {
   using FloatOutputs = tms::SoAFloatOutputs<>;
   add("BM_TmsStep_TmsContactGather_FloatOutputs", &tms_step<B, GatherSchedule, Phase::step, 0, TmsLaw, TmsHeat, FloatOutputs>);
   add("BM_TmsStep_TmsContactFused_FloatOutputs", &tms_step<B, FusedSchedule, Phase::step, 0, TmsLaw, TmsHeat, FloatOutputs>);
+  // Heat on its own clock, as tms-fire integrates it (tms::HeatSubsteps<32>: one sub-step per step here, the
+  // whole heat step taken in the pass that finds its limit).
+  add("BM_TmsStep_TmsContactGather_HeatSubsteps",
+      &tms_step<B, GatherSchedule, Phase::step, 0, TmsLaw, TmsHeat, tms::SoA<>, tms::HeatSubsteps<32>>);
   add("BM_RebuildCheck_VerletList", &tms_step<B, GatherSchedule, Phase::rebuild_check>);
   add("BM_PairPass_TmsContact", &tms_step<B, GatherSchedule, Phase::pair_pass>);
   add("BM_GatherPass_Leapfrog", &tms_step<B, GatherSchedule, Phase::gather_pass>);
