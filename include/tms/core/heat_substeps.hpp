@@ -120,9 +120,10 @@ class HeatSubstepper {
     parallel_for(backend, p.size, TMS_LAMBDA(std::size_t ii) {
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
-      const double q = heat_in(c, p, l, G, i, T, 1.0, true);
+      double G_sum;  // sum_j G_ij, found in the same walk over the contacts as Q_i
+      const double q = heat_in</*WithConductance=*/true>(c, p, l, G, i, T, 1.0, true, G_sum);
       const double C = Physics::heat_capacity(c, p, i);
-      limits[i] = own_limit(C, conductance_sum(c, p, l, G, i));
+      limits[i] = own_limit(C, G_sum);
       const double T_new = T + c.dt * q / C;  // eq. 11
       T_next[i] = T_new;
       p.heat_flow[i] = q;
@@ -141,7 +142,8 @@ class HeatSubstepper {
     parallel_for(backend, p.size, TMS_LAMBDA(std::size_t ii) {
       const int i = static_cast<int>(ii);
       const double T = p.temperature[i];
-      const double q = heat_in(c, p, l, G, i, T, n, first);
+      double unused;
+      const double q = heat_in</*WithConductance=*/false>(c, p, l, G, i, T, n, first, unused);
       const double T_new = T + h * q / Physics::heat_capacity(c, p, i);  // eq. 11
       T_next[i] = T_new;
       const double mean_part = q / n;
@@ -170,20 +172,30 @@ class HeatSubstepper {
 
   // Q_i at the particle's temperature T: the pairs in the explicit update's order (i is `first`, heat in;
   // then `second`, the pair's heat out of first), the isothermal walls (n, first: their share of the
-  // step's mean heat flow), the surface mechanisms.
-  template <class View>
+  // step's mean heat flow), the surface mechanisms. WithConductance: G_sum gets conductance_sum's value
+  // (the same sum in the same order) from the same walk over the contacts; otherwise it is not written.
+  template <bool WithConductance, class View>
   static TMS_HD TMS_INLINE double heat_in(const Constants& c, const View& p, const PairListView& l, const double* G, int i,
-                                          double T, double n, bool first) {
-    double q = 0.0;
+                                          double T, double n, bool first, double& G_sum) {
+    double q = 0.0, g = 0.0;
+    if constexpr (WithConductance) g = Physics::environment_conductance(c, p, i) + Physics::stored_wall_conductance(c, i);
     if constexpr (Heat::has_pair_mechanisms) {
-      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) q += G[k] * (p.temperature[l.second[k]] - T);
+      for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k) {
+        const double G_k = G[k];
+        q += G_k * (p.temperature[l.second[k]] - T);
+        if constexpr (WithConductance) g += G_k;
+      }
       for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {
         const int k = l.reverse_pairs[r];
-        q -= G[k] * (T - p.temperature[l.first[k]]);
+        const double G_k = G[k];
+        q -= G_k * (T - p.temperature[l.first[k]]);
+        if constexpr (WithConductance) g += G_k;
       }
     } else {
       (void)l, (void)G;
     }
+    if constexpr (WithConductance) G_sum = g;
+    else (void)G_sum, (void)g;
     Physics::add_wall_substep_heat(c, i, T, n, first, q);  // isothermal walls (nothing without)
     if constexpr (Heat::has_particle_mechanisms)
       q += Heat::particle_heat(c.heat, SurfaceContext{p.radius[i], T, c.environment_temperature, p.flags[i]});
