@@ -229,6 +229,12 @@ struct StepPhysics {
     else pair_overlap</*SkipOpen=*/true>(p, i, j, g);
     return evaluate_overlapping(c, p, i, j, active, s, a, g);
   }
+  // Whether a listed pair whose overlap is this may act (its law, or a pair heat mechanism); where not,
+  // evaluate_overlapping returns 0 and writes nothing (the same tests as there).
+  static TMS_HD TMS_INLINE bool may_act(const Constants& c, double overlap) {
+    if constexpr (!gapped) return (void)c, overlap > 0;
+    else return overlap > -law_range_of(c) || (Heat::has_pair_mechanisms && overlap > -heat_range_of(c));
+  }
   // The same with g's overlap part (pair_overlap, open pairs skipped or not) already filled in.
   template <class View>
   static TMS_HD TMS_INLINE unsigned char evaluate_overlapping(const Constants& c, const View& p, int i, int j,

@@ -130,18 +130,26 @@ void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f
 }
 
 // The staged loop (tms/core/execution.hpp) in blocks of 32 indices: every index's first stage of a block,
-// then its second stages. A host core overlaps the block's independent first stages (the pair pass's
-// square roots and divisions); `whole` is not used.
-template <class Whole, class Prepare, class Finish, unsigned T, unsigned M, unsigned L>
-void parallel_for_staged(const OpenMP& b, LoopBalance& bal, std::size_t n, Whole, Prepare prepare, Finish finish,
-                         LaunchShape<T, M, L> shape) {
+// then settle for each (the indices that need their second stage gathered without a branch), then
+// those second stages. A host core overlaps the block's independent first stages (the pair pass's
+// square roots and divisions), and the second stages run without the branch that a third of the pair
+// pass's indices (open pairs, at random) would mispredict; `whole` is not used.
+template <class Whole, class Prepare, class Settle, class Finish, unsigned T, unsigned M, unsigned L>
+void parallel_for_staged(const OpenMP& b, LoopBalance& bal, std::size_t n, Whole, Prepare prepare, Settle settle,
+                         Finish finish, LaunchShape<T, M, L> shape) {
   constexpr std::size_t block = 32;
   using Stage = decltype(prepare(std::size_t{0}));
   parallel_for_balanced(b, bal, (n + block - 1) / block, [=](std::size_t blk) {
     const std::size_t k0 = blk * block, m = n - k0 < block ? n - k0 : block;
     Stage stage[block];
+    unsigned char needed[block];
     for (std::size_t q = 0; q < m; ++q) stage[q] = prepare(k0 + q);
-    for (std::size_t q = 0; q < m; ++q) finish(k0 + q, stage[q]);
+    std::size_t count = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      needed[count] = static_cast<unsigned char>(q);
+      count += settle(k0 + q, stage[q]) ? 1 : 0;
+    }
+    for (std::size_t t = 0; t < count; ++t) finish(k0 + needed[t], stage[needed[t]]);
   }, shape, block);
 }
 
