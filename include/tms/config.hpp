@@ -16,6 +16,14 @@
 #define TMS_DEVICE_COMPILE 0
 #endif
 
+// 1 in the code compiled for a GPU (nvcc's device pass), 0 in code for host cores: for host-only tuning
+// inside kernels that every backend compiles (the same results either way).
+#if defined(__CUDA_ARCH__) || defined(__HIP_DEVICE_COMPILE__)
+#define TMS_GPU_CODE 1
+#else
+#define TMS_GPU_CODE 0
+#endif
+
 // Forced inlining for the small evaluators called per contact and per particle.
 #if defined(__CUDACC__)
 #define TMS_INLINE __forceinline__

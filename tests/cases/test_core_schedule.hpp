@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <random>
 #include <string>
 #include <vector>
@@ -258,6 +259,58 @@ TEST_CASE("Schedule: the open-pair prefilter skips only pairs that cannot touch,
   CHECK(far > 0);
   CHECK(skipped_far == far);  // the skip acts beyond its threshold
   CHECK(skipped < open_full); // and not on every open pair: those just apart take the full path
+}
+
+TEST_CASE("Schedule: the pair pass's two-lane overlaps give pair_overlap's bits") {
+  // StepPhysics::pair_overlaps, the first stage of the host's pair pass, evaluates two pairs at a time in the
+  // lanes of one SSE2 register (tms/core/detail/two_lanes.hpp). Every pair of a cloud of random radii, in
+  // contact, apart, far apart and at coincident centres (the normal's fallback), in an odd count (the
+  // scalar tail), in either lane: each field must have pair_overlap's bits.
+  using Sim = tms::Simulation<tms::OpenMP, tms::HertzMindlin, tms::NoHeat>;
+  const double R = 1e-7;
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), radius(0.5 * R, 1.5 * R);
+  tms::ParticleSet ps;
+  for (int k = 0; k < 40; ++k) ps.add({4 * R * u(rng), 4 * R * u(rng), 4 * R * u(rng)}, radius(rng));
+  ps.add(ps.position[7], radius(rng));  // centres that coincide with particles 7 and 8
+  ps.add(ps.position[8], ps.radius[8]);
+  tms::SimulationConfig cfg;
+  cfg.density = 2500;
+  cfg.time_step = 1e-9;
+  std::vector<int> first, second;
+  for (int i = 0; i < static_cast<int>(ps.size()); ++i)
+    for (int j = 0; j < static_cast<int>(ps.size()); ++j)
+      if (i != j && (i + 3 * j) % 5 != 0) first.push_back(i), second.push_back(j);
+  first.push_back(7), second.push_back(40), first.push_back(40), second.push_back(7), first.push_back(8), second.push_back(41);
+  if (first.size() % 2 == 0) first.push_back(0), second.push_back(1);
+  REQUIRE(first.size() % 2 == 1);
+  Sim sim(tms::OpenMP{}, ps, tms::HertzMindlin::make(1e8, 0.3, 0.5, 0.5), {}, cfg);
+  const auto v = sim.arrays().view();
+  using Physics = Sim::physics_type;
+  const std::size_t n = first.size();
+  std::vector<Physics::PairOverlap> block(n);
+  Physics::pair_overlaps(v, first.data(), second.data(), 0, n, block.data());
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  std::size_t mismatches = 0, touching = 0, coincident = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    tms::ContactGeometry g;
+    Physics::pair_overlap(v, first[k], second[k], g);
+    const Physics::PairOverlap& b = block[k];
+    const bool same = same_bits(b.normal.x, g.normal.x) && same_bits(b.normal.y, g.normal.y) &&
+                      same_bits(b.normal.z, g.normal.z) && same_bits(b.distance, g.distance) &&
+                      same_bits(b.radius_i, g.radius_i) && same_bits(b.radius_j, g.radius_j) &&
+                      same_bits(b.overlap, g.overlap);
+    mismatches += same ? 0 : 1;
+    touching += g.overlap > 0 ? 1 : 0;
+    coincident += g.distance == 0 ? 1 : 0;
+  }
+  CHECK(mismatches == 0);
+  CHECK(coincident >= 3);
+  CHECK(touching > 20);
+  CHECK(touching < n / 2);
+#if defined(__x86_64__)
+  CHECK(TMS_TWO_LANES == 1);  // the lanes were what this compared
+#endif
 }
 
 TEST_CASE("Schedule: each backend names its default schedule") {

@@ -54,15 +54,16 @@ void parallel_for_balanced(const B& backend, LoopBalance&, std::size_t n, F f, L
   parallel_for(backend, n, f, shape);
 }
 
-// A balanced loop over [0, n) whose body comes in two stages, prepare(k) -> S and finish(k, S), or in
-// one piece, whole(k) (the same results: whole may take shortcuts that the staged form cannot, such as
-// skipping work that a branch proves unneeded). settle(k, S) -> bool says whether index k needs its
+// A balanced loop over [0, n) whose body comes in two stages, prepare(k0, m, S* stage) (the first stage
+// of indices k0 .. k0 + m - 1 into stage[0 .. m)) and finish(k, S), or in one piece, whole(k) (the same
+// results: whole may take shortcuts that the staged form cannot, such as skipping work that a branch
+// proves unneeded); S is named: parallel_for_staged<S>(...). settle(k, S) -> bool says whether index k needs its
 // second stage; where it does not, settle has written k's results itself (as finish would have), and
 // where it does, settle may have written nothing that finish reads. Backends whose cores gain from
 // running the first stage over a block of indices before the second (independent chains that overlap
 // in a host core) run blocks and the second stage over the indices that need it only (OpenMP: no
 // unpredictable branch per index); the others call whole(k) for each index.
-template <class B, class Whole, class Prepare, class Settle, class Finish, unsigned T, unsigned M, unsigned L>
+template <class S, class B, class Whole, class Prepare, class Settle, class Finish, unsigned T, unsigned M, unsigned L>
 void parallel_for_staged(const B& backend, LoopBalance& balance, std::size_t n, Whole whole, Prepare, Settle, Finish,
                          LaunchShape<T, M, L> shape) {
   parallel_for_balanced(backend, balance, n, whole, shape);

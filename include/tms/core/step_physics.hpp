@@ -17,6 +17,7 @@
 #include "tms/concepts.hpp"
 #include "tms/config.hpp"
 #include "tms/contact/geometry.hpp"
+#include "tms/core/detail/two_lanes.hpp"
 #include "tms/core/integrator.hpp"
 #include "tms/core/materials.hpp"
 #include "tms/core/particles.hpp"
@@ -179,6 +180,40 @@ struct StepPhysics {
     g.distance = std::sqrt(d2);
     g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
     g.overlap = s - g.distance;
+  }
+  // pair_overlap (in full: no SkipOpen) of the listed pairs k0 .. k0 + m - 1 into out[0 .. m): on host
+  // cores two pairs at a time in the lanes of one register (tms/core/detail/two_lanes.hpp: the same IEEE
+  // operations in the same order, so the same bits as pair_overlap; tests/cases/test_core_schedule.hpp
+  // compares them), elsewhere one by one.
+  template <class View>
+  static TMS_HD TMS_INLINE void pair_overlaps(const View& p, const int* first, const int* second, std::size_t k0,
+                                              std::size_t m, PairOverlap* out) {
+    std::size_t q = 0;
+#if TMS_TWO_LANES
+    using detail::TwoLanes;
+    for (; q + 1 < m; q += 2) {
+      const int i0 = first[k0 + q], j0 = second[k0 + q], i1 = first[k0 + q + 1], j1 = second[k0 + q + 1];
+      const Vec3 xi0 = p.position[i0], xj0 = p.position[j0], xi1 = p.position[i1], xj1 = p.position[j1];
+      const TwoLanes dx = TwoLanes::of(xj0.x, xj1.x) - TwoLanes::of(xi0.x, xi1.x);  // d = x_j - x_i
+      const TwoLanes dy = TwoLanes::of(xj0.y, xj1.y) - TwoLanes::of(xi0.y, xi1.y);
+      const TwoLanes dz = TwoLanes::of(xj0.z, xj1.z) - TwoLanes::of(xi0.z, xi1.z);
+      const TwoLanes ri = TwoLanes::of(p.radius[i0], p.radius[i1]), rj = TwoLanes::of(p.radius[j0], p.radius[j1]);
+      const TwoLanes d2 = dx * dx + dy * dy + dz * dz, s = ri + rj;  // norm2(d), R_i + R_j
+      const TwoLanes distance = sqrt(d2);
+      const TwoLanes inverse = TwoLanes::both(1.0) / distance, zero = TwoLanes::both(0.0);
+      const TwoLanes nx = select_greater(distance, zero, inverse * dx, zero);  // distance > 0 ? d / distance
+      const TwoLanes ny = select_greater(distance, zero, inverse * dy, zero);  // : (0, 0, 1)
+      const TwoLanes nz = select_greater(distance, zero, inverse * dz, TwoLanes::both(1.0));
+      const TwoLanes overlap = s - distance;
+      out[q] = {{nx.lane0(), ny.lane0(), nz.lane0()}, distance.lane0(), ri.lane0(), rj.lane0(), overlap.lane0()};
+      out[q + 1] = {{nx.lane1(), ny.lane1(), nz.lane1()}, distance.lane1(), ri.lane1(), rj.lane1(), overlap.lane1()};
+    }
+#endif
+    for (; q < m; ++q) {
+      ContactGeometry g;
+      pair_overlap(p, first[k0 + q], second[k0 + q], g);
+      out[q] = {g.normal, g.distance, g.radius_i, g.radius_j, g.overlap};
+    }
   }
   template <class View, class G>
   static TMS_HD TMS_INLINE void complete_geometry(const View& p, int i, int j, double dt, G& g) {

@@ -49,10 +49,11 @@ struct BasicGatherSchedule {
     }
 
     // Pass 1: every listed pair once; results stored per pair. The pair body comes whole (with the skip
-    // of open pairs) and in two stages (every pair's overlap, then the acting pairs); host backends run
-    // it in stages over blocks of pairs (tms/core/execution.hpp: parallel_for_staged), where the
-    // independent square roots and divisions of a block overlap in the core and the skip's branch,
-    // taken by a third of the pairs at random, cost more than it saved.
+    // of open pairs) and in stages (a block's overlaps, the open pairs settled, then the acting pairs);
+    // host backends run the stages over blocks of pairs (tms/core/execution.hpp: parallel_for_staged),
+    // where the block's overlaps are computed two pairs at a time (StepPhysics::pair_overlaps), their
+    // independent square roots and divisions overlap in the core, and no branch is taken per open pair
+    // (a third of the listed pairs, at random: the skip's branch cost more than it saved).
     void pair_pass(const B& backend, const Arrays& particles, Contacts& contacts, const PairListView& l, const Constants& c) {
       const auto p = particles.view();
       state_type* st = raw(contacts.state);
@@ -60,7 +61,7 @@ struct BasicGatherSchedule {
       PairActionExplicit* out = raw(pair_action_);
       PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
       double* G = Physics::stores_conductance ? raw(contacts.conductance) : nullptr;
-      parallel_for_staged(
+      parallel_for_staged<PairOverlap>(
           backend, pair_balance_, l.pair_count,
           TMS_LAMBDA(std::size_t k) {
             PairAction a;
@@ -68,11 +69,7 @@ struct BasicGatherSchedule {
             const unsigned char f = Physics::evaluate_pair(c, p, l.first[k], l.second[k], Physics::is_live(act[k]), s, a);
             store_pair(k, f, s, a, st, act, out, out_dashpot, G);
           },
-          TMS_LAMBDA(std::size_t k) -> PairOverlap {
-            ContactGeometry g;
-            Physics::pair_overlap(p, l.first[k], l.second[k], g);
-            return {g.normal, g.distance, g.radius_i, g.radius_j, g.overlap};
-          },
+          TMS_LAMBDA(std::size_t k0, std::size_t m, PairOverlap* near) { Physics::pair_overlaps(p, l.first, l.second, k0, m, near); },
           TMS_LAMBDA(std::size_t k, const PairOverlap& near) -> bool {
             // An open pair is settled here, without a branch: what store_pair writes for it (flag 0,
             // G_ij = 0); an acting pair keeps its flag (its second stage reads it) and gets its G_ij there.

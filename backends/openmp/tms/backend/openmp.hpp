@@ -7,7 +7,9 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <new>
 #include <numeric>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -129,21 +131,23 @@ void parallel_for_balanced(const OpenMP& b, LoopBalance& bal, std::size_t n, F f
 #endif
 }
 
-// The staged loop (tms/core/execution.hpp) in blocks of 32 indices: every index's first stage of a block,
-// then settle for each (the indices that need their second stage gathered without a branch), then
-// those second stages. A host core overlaps the block's independent first stages (the pair pass's
+// The staged loop (tms/core/execution.hpp) in blocks of 32 indices: the block's first stage (one call of
+// prepare), then settle for each index (those that need their second stage gathered without a branch),
+// then those second stages. A host core overlaps the block's independent first stages (the pair pass's
 // square roots and divisions), and the second stages run without the branch that a third of the pair
 // pass's indices (open pairs, at random) would mispredict; `whole` is not used.
-template <class Whole, class Prepare, class Settle, class Finish, unsigned T, unsigned M, unsigned L>
+template <class Stage, class Whole, class Prepare, class Settle, class Finish, unsigned T, unsigned M, unsigned L>
 void parallel_for_staged(const OpenMP& b, LoopBalance& bal, std::size_t n, Whole, Prepare prepare, Settle settle,
                          Finish finish, LaunchShape<T, M, L> shape) {
   constexpr std::size_t block = 32;
-  using Stage = decltype(prepare(std::size_t{0}));
+  static_assert(std::is_trivially_copyable_v<Stage> && std::is_trivially_destructible_v<Stage>,
+                "parallel_for_staged: the stage must be trivially copyable (its slots are left unset until prepare)");
   parallel_for_balanced(b, bal, (n + block - 1) / block, [=](std::size_t blk) {
     const std::size_t k0 = blk * block, m = n - k0 < block ? n - k0 : block;
-    Stage stage[block];
+    alignas(Stage) unsigned char slots[sizeof(Stage) * block];  // not zeroed: prepare writes every slot used
+    Stage* stage = std::launder(reinterpret_cast<Stage*>(slots));
     unsigned char needed[block];
-    for (std::size_t q = 0; q < m; ++q) stage[q] = prepare(k0 + q);
+    prepare(k0, m, stage);
     std::size_t count = 0;
     for (std::size_t q = 0; q < m; ++q) {
       needed[count] = static_cast<unsigned char>(q);
