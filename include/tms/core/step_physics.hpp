@@ -102,12 +102,10 @@ struct StepPhysics {
     Vec3 normal;                                         // n, from i to j
   };
   using PairAction = std::conditional_t<implicit, PairActionImplicit, PairActionExplicit>;
-  // The implicit dashpot of a damped pair, stored apart from the common record (40 B, written only by
-  // sintering pairs) in the gather schedule.
-  struct PairDashpot {
-    double normal_damping = 0, tangential_damping = 0;
-    Vec3 normal;
-  };
+  // The implicit dashpot of a damped pair, its tensor C_ij = c_t I + (c_n - c_t) n n^T (dashpot_of),
+  // stored apart from the common record (48 B, written only by sintering pairs) in the gather schedule:
+  // formed once per pair there, where each of its two particles would form it again.
+  using PairDashpot = Sym3;
   // pair_overlap's results: what a staged pair pass keeps between its stages.
   struct PairOverlap {
     Vec3 normal;
@@ -307,8 +305,18 @@ struct StepPhysics {
   template <class VelocityPointer>
   static TMS_HD TMS_INLINE void add_pair(ParticleSums& sum, bool is_first, double R, const PairAction& a,
                                          const VelocityPointer& velocity, int other) {
-    (void)velocity;
-    (void)other;
+    add_pair_common(sum, is_first, R, a);
+    if constexpr (implicit) {
+      if (a.normal_damping != 0.0 || a.tangential_damping != 0.0)  // elastic and open pairs add nothing
+        add_dashpot(sum, dashpot_of(a), velocity, other);
+    } else {
+      (void)velocity, (void)other;
+    }
+  }
+  // add_pair in its parts: what every touching pair adds (force, torque, couple, heat), and a damped
+  // pair's dashpot C_ij (its tensor, and C_ij v_other). Each goes to its own sums, so the parts may be
+  // added in either order within a pair.
+  static TMS_HD TMS_INLINE void add_pair_common(ParticleSums& sum, bool is_first, double R, const PairActionExplicit& a) {
     if (is_first) sum.force -= a.force;
     else sum.force += a.force;
     sum.torque -= (R - a.half_overlap) * a.torque_direction;  // (a_i n) x (-F_t) and (-a_j n) x F_t
@@ -320,13 +328,14 @@ struct StepPhysics {
       if (is_first) sum.heat += a.heat;
       else sum.heat -= a.heat;
     }
-    if constexpr (implicit) {
-      if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic and open pairs add nothing
-        const Sym3 d = Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
-        sum.damping += d;
-        sum.damping_rhs += d * static_cast<Vec3>(velocity[other]);
-      }
-    }
+  }
+  template <class VelocityPointer>
+  static TMS_HD TMS_INLINE void add_dashpot(ParticleSums& sum, const Sym3& d, const VelocityPointer& velocity, int other) {
+    sum.damping += d;
+    sum.damping_rhs += d * static_cast<Vec3>(velocity[other]);
+  }
+  static TMS_HD TMS_INLINE Sym3 dashpot_of(const PairActionImplicit& a) {
+    return Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
   }
 
   // Lane r's pair action in every lane of a particle (a schedule with several lanes per particle).

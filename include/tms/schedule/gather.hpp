@@ -1,7 +1,7 @@
 // tms/schedule/gather.hpp: the gather schedule. A pass over the listed pairs evaluates each pair once
 // and stores its result (force, torque term, heat, damping) per pair; a pass over particles gathers
 // them and integrates. Fewest floating-point operations, the most memory traffic (64 B per touching
-// pair written and read twice, 40 B more for a damped one): the host default.
+// pair written and read twice, 48 B more for a damped one: its damping tensor): the host default.
 // Launch: the LaunchShape of both passes (CUDA reads it, host backends ignore it).
 #pragma once
 
@@ -109,30 +109,25 @@ struct BasicGatherSchedule {
         flag = outcome;
         if constexpr (implicit)
           if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic pairs add no dashpot
-            out_dashpot[k] = {a.normal_damping, a.tangential_damping, a.normal};
+            out_dashpot[k] = Physics::dashpot_of(a);
             flag = Physics::damped_flag;
           }
       }
       act[k] = flag;
     }
 
-    // A pair's stored action: its common record, and its dashpot where it has one.
-    static TMS_HD TMS_INLINE PairAction load_action(const PairActionExplicit* stored, const PairDashpot* dashpot,
-                                                    const unsigned char* flag, int k) {
-      PairAction a;
-      static_cast<PairActionExplicit&>(a) = stored[k];
+    // Adds pair k's stored action to a particle's sums (Physics::add_pair, from the stored parts: the common
+    // record, and the dashpot's tensor where the pair is damped).
+    template <class VelocityPointer>
+    static TMS_HD TMS_INLINE void add_stored(typename Physics::ParticleSums& sum, bool is_first, double R,
+                                             const PairActionExplicit* stored, const PairDashpot* dashpot,
+                                             const unsigned char* flag, int k, const VelocityPointer& velocity, int other) {
+      Physics::add_pair_common(sum, is_first, R, stored[k]);
       if constexpr (implicit) {
-        if (flag[k] == Physics::damped_flag) {
-          const PairDashpot d = dashpot[k];
-          a.normal_damping = d.normal_damping;
-          a.tangential_damping = d.tangential_damping;
-          a.normal = d.normal;
-        }
+        if (flag[k] == Physics::damped_flag) Physics::add_dashpot(sum, dashpot[k], velocity, other);
       } else {
-        (void)dashpot;
-        (void)flag;
+        (void)dashpot, (void)flag, (void)velocity, (void)other;
       }
-      return a;
     }
 
     // Pass 2: every particle gathers its stored pair results and is integrated.
@@ -150,10 +145,10 @@ struct BasicGatherSchedule {
         const double R = p.radius[i];
         typename Physics::ParticleSums sum = Physics::start_sums(c, p, i);
         for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k)  // i is `first`: receives the opposite
-          if (touching[k]) Physics::add_pair(sum, true, R, load_action(stored, stored_dashpot, touching, k), p.velocity, l.second[k]);
+          if (touching[k]) add_stored(sum, true, R, stored, stored_dashpot, touching, k, p.velocity, l.second[k]);
         for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
           const int k = l.reverse_pairs[r];
-          if (touching[k]) Physics::add_pair(sum, false, R, load_action(stored, stored_dashpot, touching, k), p.velocity, l.first[k]);
+          if (touching[k]) add_stored(sum, false, R, stored, stored_dashpot, touching, k, p.velocity, l.first[k]);
         }
         Physics::add_walls(c, p, i, sum);
         const typename Physics::ParticleNext nx = Physics::finish_particle(c, p, i, sum);
