@@ -203,8 +203,10 @@ struct StepPhysics {
       const TwoLanes ny = select_greater(distance, zero, inverse * dy, zero);  // : (0, 0, 1)
       const TwoLanes nz = select_greater(distance, zero, inverse * dz, TwoLanes::both(1.0));
       const TwoLanes overlap = s - distance;
-      out[q] = {{nx.lane0(), ny.lane0(), nz.lane0()}, distance.lane0(), ri.lane0(), rj.lane0(), overlap.lane0()};
-      out[q + 1] = {{nx.lane1(), ny.lane1(), nz.lane1()}, distance.lane1(), ri.lane1(), rj.lane1(), overlap.lane1()};
+      PairOverlap &a = out[q], &b = out[q + 1];
+      nx.store(&a.normal.x, &b.normal.x), ny.store(&a.normal.y, &b.normal.y), nz.store(&a.normal.z, &b.normal.z);
+      distance.store(&a.distance, &b.distance), overlap.store(&a.overlap, &b.overlap);
+      ri.store(&a.radius_i, &b.radius_i), rj.store(&a.radius_j, &b.radius_j);
     }
 #endif
     for (; q < m; ++q) {

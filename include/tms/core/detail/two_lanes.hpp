@@ -21,6 +21,10 @@ struct TwoLanes {
   static TwoLanes both(double x) { return {_mm_set1_pd(x)}; }
   double lane0() const { return _mm_cvtsd_f64(v); }
   double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
+  void store(double* lane0_to, double* lane1_to) const {  // each lane straight to memory
+    _mm_storel_pd(lane0_to, v);
+    _mm_storeh_pd(lane1_to, v);
+  }
 };
 
 TMS_INLINE TwoLanes operator+(TwoLanes a, TwoLanes b) { return {_mm_add_pd(a.v, b.v)}; }
