@@ -313,6 +313,56 @@ TEST_CASE("Schedule: the pair pass's two-lane overlaps give pair_overlap's bits"
 #endif
 }
 
+TEST_CASE("Schedule: the gather's two-lane sums give the scalar sums' bits") {
+  // The host gather adds each particle's pair actions into StepPhysics::PackedSums (x and y in the lanes of
+  // one register). Random actions, dashpot tensors and velocities of both signs over many decades, added
+  // from either side in a random order to both forms: every component must come out with the same bits.
+  using Physics = tms::StepPhysics<tms::TmsContact<>, tms::Heat<tms::AluminaProperties, tms::Conduction>>;
+  static_assert(Physics::implicit && Physics::heat_in_pass);
+#if TMS_TWO_LANES
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), decade(-12.0, 3.0);
+  auto x = [&] { return u(rng) * std::pow(10.0, decade(rng)); };
+  auto same_bits = [](double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; };
+  auto same = [&](const tms::Vec3& a, const tms::Vec3& b) { return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z); };
+  std::vector<tms::Vec3> velocity(16);
+  for (tms::Vec3& v : velocity) v = {x(), x(), x()};
+  int mismatches = 0;
+  for (int particle = 0; particle < 200; ++particle) {
+    Physics::ParticleSums scalar;
+    scalar.force = {x(), x(), x()};
+    Physics::PackedSums lanes = Physics::pack(scalar);
+    const double R = std::fabs(x());
+    for (int pair = 0; pair < 12; ++pair) {
+      Physics::PairActionExplicit a;
+      a.force = {x(), x(), x()};
+      a.torque_direction = {x(), x(), x()};
+      a.half_overlap = 1e-3 * R * u(rng);
+      a.heat = x();
+      const tms::Sym3 d{x(), x(), x(), x(), x(), x()};
+      const bool first = u(rng) > 0, damped = u(rng) > 0;
+      const int other = static_cast<int>(rng() % velocity.size());
+      Physics::add_pair_common(scalar, first, R, a);
+      Physics::add_pair_common(lanes, first, R, a);
+      if (damped) {
+        Physics::add_dashpot(scalar, d, velocity.data(), other);
+        Physics::add_dashpot(lanes, d, velocity.data(), other);
+      }
+    }
+    const Physics::ParticleSums back = Physics::unpack(lanes);
+    const tms::Sym3 &p = back.damping, &q = scalar.damping;
+    const bool all = same(back.force, scalar.force) && same(back.torque, scalar.torque) &&
+                     same(back.damping_rhs, scalar.damping_rhs) && same_bits(back.heat, scalar.heat) &&
+                     same_bits(p.xx, q.xx) && same_bits(p.yy, q.yy) && same_bits(p.zz, q.zz) && same_bits(p.xy, q.xy) &&
+                     same_bits(p.xz, q.xz) && same_bits(p.yz, q.yz);
+    mismatches += all ? 0 : 1;
+  }
+  CHECK(mismatches == 0);
+#elif defined(__x86_64__)
+  FAIL("TMS_TWO_LANES should be 1 on x86-64 host code");
+#endif
+}
+
 TEST_CASE("Schedule: each backend names its default schedule") {
   static_assert(std::same_as<tms::default_schedule_t<tms::OpenMP>, tms::GatherSchedule>);
   static_assert(tms::StepSchedule<tms::FusedSchedule> && tms::StepSchedule<tms::GatherSchedule>);

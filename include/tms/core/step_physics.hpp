@@ -340,6 +340,61 @@ struct StepPhysics {
     return Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
   }
 
+#if TMS_TWO_LANES
+  // ParticleSums with each vector's x and y, and the damping tensor's components two by two in their order
+  // (xx yy | zz xy | xz yz), in the lanes of one register: the host gather's accumulators. add_pair_common
+  // and add_dashpot below give each lane the same operations in the same order as ParticleSums' component
+  // above, so pack, the additions, unpack give ParticleSums' bits (tests/cases/test_core_schedule.hpp).
+  struct PackedSums {
+    detail::TwoLanes force_xy, torque_xy, damping_xx_yy, damping_zz_xy, damping_xz_yz, rhs_xy;
+    double force_z, torque_z, rhs_z, heat;
+  };
+  static TMS_INLINE PackedSums pack(const ParticleSums& s) {
+    using detail::TwoLanes;
+    return {TwoLanes::load(&s.force.x),       TwoLanes::load(&s.torque.x),      TwoLanes::load(&s.damping.xx),
+            TwoLanes::load(&s.damping.zz),    TwoLanes::load(&s.damping.xz),    TwoLanes::load(&s.damping_rhs.x),
+            s.force.z, s.torque.z, s.damping_rhs.z, s.heat};
+  }
+  static TMS_INLINE ParticleSums unpack(const PackedSums& s) {
+    ParticleSums u;
+    s.force_xy.store(&u.force.x, &u.force.y), u.force.z = s.force_z;
+    s.torque_xy.store(&u.torque.x, &u.torque.y), u.torque.z = s.torque_z;
+    u.heat = s.heat;
+    s.damping_xx_yy.store(&u.damping.xx, &u.damping.yy), s.damping_zz_xy.store(&u.damping.zz, &u.damping.xy);
+    s.damping_xz_yz.store(&u.damping.xz, &u.damping.yz);
+    s.rhs_xy.store(&u.damping_rhs.x, &u.damping_rhs.y), u.damping_rhs.z = s.rhs_z;
+    return u;
+  }
+  static TMS_INLINE void add_pair_common(PackedSums& sum, bool is_first, double R, const PairActionExplicit& a) {
+    using detail::TwoLanes;
+    if (is_first) sum.force_xy = sum.force_xy - TwoLanes::load(&a.force.x), sum.force_z -= a.force.z;
+    else sum.force_xy = sum.force_xy + TwoLanes::load(&a.force.x), sum.force_z += a.force.z;
+    const double arm = R - a.half_overlap;
+    sum.torque_xy = sum.torque_xy - TwoLanes::load(&a.torque_direction.x) * TwoLanes::both(arm);
+    sum.torque_z -= a.torque_direction.z * arm;
+    if constexpr (couples) {
+      if (is_first) sum.torque_xy = sum.torque_xy - TwoLanes::load(&a.couple.x), sum.torque_z -= a.couple.z;
+      else sum.torque_xy = sum.torque_xy + TwoLanes::load(&a.couple.x), sum.torque_z += a.couple.z;
+    }
+    if constexpr (Heat::has_pair_mechanisms && heat_in_pass) {
+      if (is_first) sum.heat += a.heat;
+      else sum.heat -= a.heat;
+    }
+  }
+  template <class VelocityPointer>
+  static TMS_INLINE void add_dashpot(PackedSums& sum, const Sym3& d, const VelocityPointer& velocity, int other) {
+    using detail::TwoLanes;
+    sum.damping_xx_yy = sum.damping_xx_yy + TwoLanes::load(&d.xx);
+    sum.damping_zz_xy = sum.damping_zz_xy + TwoLanes::load(&d.zz);
+    sum.damping_xz_yz = sum.damping_xz_yz + TwoLanes::load(&d.xz);
+    const Vec3 v = static_cast<Vec3>(velocity[other]);  // d * v: (xx vx + xy vy + xz vz, xy vx + yy vy + yz vz, ...)
+    const TwoLanes vx = TwoLanes::both(v.x), vy = TwoLanes::both(v.y), vz = TwoLanes::both(v.z);
+    const TwoLanes dv_xy = TwoLanes::of(d.xx, d.xy) * vx + TwoLanes::of(d.xy, d.yy) * vy + TwoLanes::load(&d.xz) * vz;
+    sum.rhs_xy = sum.rhs_xy + dv_xy;
+    sum.rhs_z += d.xz * v.x + d.yz * v.y + d.zz * v.z;
+  }
+#endif
+
   // Lane r's pair action in every lane of a particle (a schedule with several lanes per particle).
   template <class Lanes>
   static TMS_HD TMS_INLINE Vec3 broadcast_vec(const Lanes& lanes, const Vec3& v, unsigned r) {

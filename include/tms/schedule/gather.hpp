@@ -9,6 +9,7 @@
 
 #include "tms/concepts.hpp"
 #include "tms/core/contact_store.hpp"
+#include "tms/core/detail/two_lanes.hpp"
 #include "tms/core/particle_arrays.hpp"
 #include "tms/neighbor/verlet_list.hpp"
 #include "tms/schedule/schedule.hpp"
@@ -118,8 +119,8 @@ struct BasicGatherSchedule {
 
     // Adds pair k's stored action to a particle's sums (Physics::add_pair, from the stored parts: the common
     // record, and the dashpot's tensor where the pair is damped).
-    template <class VelocityPointer>
-    static TMS_HD TMS_INLINE void add_stored(typename Physics::ParticleSums& sum, bool is_first, double R,
+    template <class Sums, class VelocityPointer>
+    static TMS_HD TMS_INLINE void add_stored(Sums& sum, bool is_first, double R,
                                              const PairActionExplicit* stored, const PairDashpot* dashpot,
                                              const unsigned char* flag, int k, const VelocityPointer& velocity, int other) {
       Physics::add_pair_common(sum, is_first, R, stored[k]);
@@ -144,12 +145,20 @@ struct BasicGatherSchedule {
         const int i = static_cast<int>(ii);
         const double R = p.radius[i];
         typename Physics::ParticleSums sum = Physics::start_sums(c, p, i);
+#if TMS_TWO_LANES  // host cores: x and y of each sum in the lanes of one register (the same bits)
+        auto lanes = Physics::pack(sum);
+#else
+        auto& lanes = sum;
+#endif
         for (int k = l.offsets[i]; k < l.offsets[i + 1]; ++k)  // i is `first`: receives the opposite
-          if (touching[k]) add_stored(sum, true, R, stored, stored_dashpot, touching, k, p.velocity, l.second[k]);
+          if (touching[k]) add_stored(lanes, true, R, stored, stored_dashpot, touching, k, p.velocity, l.second[k]);
         for (int r = l.reverse_offsets[i]; r < l.reverse_offsets[i + 1]; ++r) {  // i is `second`
           const int k = l.reverse_pairs[r];
-          if (touching[k]) add_stored(sum, false, R, stored, stored_dashpot, touching, k, p.velocity, l.first[k]);
+          if (touching[k]) add_stored(lanes, false, R, stored, stored_dashpot, touching, k, p.velocity, l.first[k]);
         }
+#if TMS_TWO_LANES
+        sum = Physics::unpack(lanes);
+#endif
         Physics::add_walls(c, p, i, sum);
         const typename Physics::ParticleNext nx = Physics::finish_particle(c, p, i, sum);
         p.position[i] = nx.x;

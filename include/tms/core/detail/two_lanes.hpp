@@ -18,6 +18,7 @@ struct TwoLanes {
   __m128d v;  // lane 0 (low), lane 1 (high)
 
   static TwoLanes of(double lane0, double lane1) { return {_mm_set_pd(lane1, lane0)}; }
+  static TwoLanes load(const double* lanes) { return {_mm_loadu_pd(lanes)}; }  // lanes[0], lanes[1]
   static TwoLanes both(double x) { return {_mm_set1_pd(x)}; }
   double lane0() const { return _mm_cvtsd_f64(v); }
   double lane1() const { return _mm_cvtsd_f64(_mm_unpackhi_pd(v, v)); }
