@@ -36,6 +36,9 @@ struct BasicGatherSchedule {
     static constexpr bool implicit = Physics::implicit;
     template <class T>
     using vec = typename B::template vector<T>;
+    // A stored action on a cache line of its own where it fits one (64 B without a couple): the particle
+    // pass reads the transposed rows' actions in scattered order, one line each instead of two.
+    struct alignas(sizeof(PairActionExplicit) <= 64 ? 64 : alignof(PairActionExplicit)) StoredAction : PairActionExplicit {};
 
     void resize(std::size_t particles, std::size_t pairs) {
       (void)particles;
@@ -59,7 +62,7 @@ struct BasicGatherSchedule {
       const auto p = particles.view();
       state_type* st = raw(contacts.state);
       unsigned char* act = raw(contacts.flag);
-      PairActionExplicit* out = raw(pair_action_);
+      StoredAction* out = raw(pair_action_);
       PairDashpot* out_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
       double* G = Physics::stores_conductance ? raw(contacts.conductance) : nullptr;
       parallel_for_staged<PairOverlap>(
@@ -99,14 +102,14 @@ struct BasicGatherSchedule {
     // conductance G_ij where heat is sub-stepped.
     static TMS_HD TMS_INLINE void store_pair(std::size_t k, unsigned char outcome, const state_type& s,
                                              const PairAction& a, state_type* st, unsigned char* act,
-                                             PairActionExplicit* out, PairDashpot* out_dashpot, double* G) {
+                                             StoredAction* out, PairDashpot* out_dashpot, double* G) {
       (void)out_dashpot;
       if constexpr (Physics::stores_conductance) G[k] = outcome != 0 ? a.heat : 0.0;
       else (void)G;
       unsigned char flag = 0;
       if (outcome != 0) {
         if (outcome == Physics::live_flag) st[k] = s;
-        out[k] = a;  // the common part
+        static_cast<PairActionExplicit&>(out[k]) = a;  // the common part
         flag = outcome;
         if constexpr (implicit)
           if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic pairs add no dashpot
@@ -121,7 +124,7 @@ struct BasicGatherSchedule {
     // record, and the dashpot's tensor where the pair is damped).
     template <class Sums, class VelocityPointer>
     static TMS_HD TMS_INLINE void add_stored(Sums& sum, bool is_first, double R,
-                                             const PairActionExplicit* stored, const PairDashpot* dashpot,
+                                             const StoredAction* stored, const PairDashpot* dashpot,
                                              const unsigned char* flag, int k, const VelocityPointer& velocity, int other) {
       Physics::add_pair_common(sum, is_first, R, stored[k]);
       if constexpr (implicit) {
@@ -134,7 +137,7 @@ struct BasicGatherSchedule {
     // Pass 2: every particle gathers its stored pair results and is integrated.
     void particle_pass(const B& backend, Arrays& particles, Contacts& contacts, const PairListView& l, const Constants& c) {
       const typename Arrays::view_type p = particles.view();
-      const PairActionExplicit* stored = raw(pair_action_);
+      const StoredAction* stored = raw(pair_action_);
       const PairDashpot* stored_dashpot = implicit ? raw(pair_dashpot_) : nullptr;
       const unsigned char* touching = raw(contacts.flag);  // set by pair_pass this step: open pairs add nothing
       // Implicit damping reads the neighbours' old velocities, so the new ones go to a second array.
@@ -174,7 +177,7 @@ struct BasicGatherSchedule {
     }
 
    private:
-    vec<PairActionExplicit> pair_action_;  // each acting pair's action of this step
+    vec<StoredAction> pair_action_;        // each acting pair's action of this step
     vec<PairDashpot> pair_dashpot_;        // ... and its implicit dashpot, for damped pairs
     vec<typename Storage::template stored_type<field::Velocity>> velocity_next_;
     LoopBalance pair_balance_, particle_balance_;  // the host threads' split of each pass
