@@ -24,6 +24,15 @@
 #define TMS_GPU_CODE 0
 #endif
 
+// 1 where host code may compute two doubles at once in the lanes of one SSE2 register
+// (tms/core/detail/two_lanes.hpp): code for host cores from GCC or Clang on x86-64 (which always has SSE2);
+// 0 in GPU code and elsewhere, where the scalar paths run (the same bits either way).
+#if !TMS_GPU_CODE && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
+#define TMS_TWO_LANES 1
+#else
+#define TMS_TWO_LANES 0
+#endif
+
 // Forced inlining for the small evaluators called per contact and per particle.
 #if defined(__CUDACC__)
 #define TMS_INLINE __forceinline__

@@ -2,14 +2,13 @@
 // evaluate two pairs at once (tms/core/step_physics.hpp: pair_overlaps). Each operator is one IEEE
 // operation per lane (add, subtract, multiply, divide, square root: correctly rounded, as the scalar
 // instructions are), so code written with TwoLanes gives each lane the bits of the same expression in
-// double. TMS_TWO_LANES is 1 where this is compiled (host code of an x86-64 compiler with SSE2, which
-// every x86-64 has), 0 elsewhere (the GPU's code, other architectures): callers then take the scalar path.
+// double. Compiled where TMS_TWO_LANES is 1 (tms/config.hpp: host code of an x86-64 compiler, which always
+// has SSE2); elsewhere (the GPU's code, other architectures) callers take their scalar path.
 #pragma once
 
 #include "tms/config.hpp"
 
-#if !TMS_GPU_CODE && defined(__SSE2__) && (defined(__GNUC__) || defined(__clang__))
-#define TMS_TWO_LANES 1
+#if TMS_TWO_LANES
 #include <emmintrin.h>
 
 namespace tms::detail {
@@ -41,6 +40,4 @@ TMS_INLINE TwoLanes select_greater(TwoLanes a, TwoLanes b, TwoLanes x, TwoLanes 
 
 }  // namespace tms::detail
 
-#else
-#define TMS_TWO_LANES 0
 #endif
