@@ -77,6 +77,7 @@ struct BasicGatherSchedule {
           TMS_LAMBDA(std::size_t k, const PairOverlap& near) -> bool {
             // An open pair is settled here, without a branch: what store_pair writes for it (flag 0,
             // G_ij = 0); an acting pair keeps its flag (its second stage reads it) and gets its G_ij there.
+            (void)G;  // nvcc: capture before use inside if constexpr
             const bool acts = Physics::may_act(c, near.overlap);
             act[k] = static_cast<unsigned char>(act[k] & (0u - static_cast<unsigned>(acts)));
             if constexpr (Physics::stores_conductance) G[k] = 0.0;
