@@ -17,6 +17,7 @@
 #include "tms/concepts.hpp"
 #include "tms/config.hpp"
 #include "tms/contact/geometry.hpp"
+#include "tms/core/detail/two_lanes.hpp"
 #include "tms/core/integrator.hpp"
 #include "tms/core/materials.hpp"
 #include "tms/core/particles.hpp"
@@ -101,12 +102,10 @@ struct StepPhysics {
     Vec3 normal;                                         // n, from i to j
   };
   using PairAction = std::conditional_t<implicit, PairActionImplicit, PairActionExplicit>;
-  // The implicit dashpot of a damped pair, stored apart from the common record (40 B, written only by
-  // sintering pairs) in the gather schedule.
-  struct PairDashpot {
-    double normal_damping = 0, tangential_damping = 0;
-    Vec3 normal;
-  };
+  // The implicit dashpot of a damped pair, its tensor C_ij = c_t I + (c_n - c_t) n n^T (dashpot_of),
+  // stored apart from the common record (48 B, written only by sintering pairs) in the gather schedule:
+  // formed once per pair there, where each of its two particles would form it again.
+  using PairDashpot = Sym3;
   // pair_overlap's results: what a staged pair pass keeps between its stages.
   struct PairOverlap {
     Vec3 normal;
@@ -180,6 +179,42 @@ struct StepPhysics {
     g.normal = g.distance > 0 ? (1.0 / g.distance) * d : Vec3{0, 0, 1};
     g.overlap = s - g.distance;
   }
+  // pair_overlap (in full: no SkipOpen) of the listed pairs k0 .. k0 + m - 1 into out[0 .. m): on host
+  // cores two pairs at a time in the lanes of one register (tms/core/detail/two_lanes.hpp: the same IEEE
+  // operations in the same order, so the same bits as pair_overlap; tests/cases/test_core_schedule.hpp
+  // compares them), elsewhere one by one.
+  template <class View>
+  static TMS_HD TMS_INLINE void pair_overlaps(const View& p, const int* first, const int* second, std::size_t k0,
+                                              std::size_t m, PairOverlap* out) {
+    std::size_t q = 0;
+#if TMS_TWO_LANES
+    using detail::TwoLanes;
+    for (; q + 1 < m; q += 2) {
+      const int i0 = first[k0 + q], j0 = second[k0 + q], i1 = first[k0 + q + 1], j1 = second[k0 + q + 1];
+      const Vec3 xi0 = p.position[i0], xj0 = p.position[j0], xi1 = p.position[i1], xj1 = p.position[j1];
+      const TwoLanes dx = TwoLanes::of(xj0.x, xj1.x) - TwoLanes::of(xi0.x, xi1.x);  // d = x_j - x_i
+      const TwoLanes dy = TwoLanes::of(xj0.y, xj1.y) - TwoLanes::of(xi0.y, xi1.y);
+      const TwoLanes dz = TwoLanes::of(xj0.z, xj1.z) - TwoLanes::of(xi0.z, xi1.z);
+      const TwoLanes ri = TwoLanes::of(p.radius[i0], p.radius[i1]), rj = TwoLanes::of(p.radius[j0], p.radius[j1]);
+      const TwoLanes d2 = dx * dx + dy * dy + dz * dz, s = ri + rj;  // norm2(d), R_i + R_j
+      const TwoLanes distance = sqrt(d2);
+      const TwoLanes inverse = TwoLanes::both(1.0) / distance, zero = TwoLanes::both(0.0);
+      const TwoLanes nx = select_greater(distance, zero, inverse * dx, zero);  // distance > 0 ? d / distance
+      const TwoLanes ny = select_greater(distance, zero, inverse * dy, zero);  // : (0, 0, 1)
+      const TwoLanes nz = select_greater(distance, zero, inverse * dz, TwoLanes::both(1.0));
+      const TwoLanes overlap = s - distance;
+      PairOverlap &a = out[q], &b = out[q + 1];
+      nx.store(&a.normal.x, &b.normal.x), ny.store(&a.normal.y, &b.normal.y), nz.store(&a.normal.z, &b.normal.z);
+      distance.store(&a.distance, &b.distance), overlap.store(&a.overlap, &b.overlap);
+      ri.store(&a.radius_i, &b.radius_i), rj.store(&a.radius_j, &b.radius_j);
+    }
+#endif
+    for (; q < m; ++q) {
+      ContactGeometry g;
+      pair_overlap(p, first[k0 + q], second[k0 + q], g);
+      out[q] = {g.normal, g.distance, g.radius_i, g.radius_j, g.overlap};
+    }
+  }
   template <class View, class G>
   static TMS_HD TMS_INLINE void complete_geometry(const View& p, int i, int j, double dt, G& g) {
     g.effective_radius = g.radius_i * g.radius_j / (g.radius_i + g.radius_j);
@@ -229,6 +264,12 @@ struct StepPhysics {
     else pair_overlap</*SkipOpen=*/true>(p, i, j, g);
     return evaluate_overlapping(c, p, i, j, active, s, a, g);
   }
+  // Whether a listed pair whose overlap is this may act (its law, or a pair heat mechanism); where not,
+  // evaluate_overlapping returns 0 and writes nothing (the same tests as there).
+  static TMS_HD TMS_INLINE bool may_act(const Constants& c, double overlap) {
+    if constexpr (!gapped) return (void)c, overlap > 0;
+    else return overlap > -law_range_of(c) || (Heat::has_pair_mechanisms && overlap > -heat_range_of(c));
+  }
   // The same with g's overlap part (pair_overlap, open pairs skipped or not) already filled in.
   template <class View>
   static TMS_HD TMS_INLINE unsigned char evaluate_overlapping(const Constants& c, const View& p, int i, int j,
@@ -266,8 +307,18 @@ struct StepPhysics {
   template <class VelocityPointer>
   static TMS_HD TMS_INLINE void add_pair(ParticleSums& sum, bool is_first, double R, const PairAction& a,
                                          const VelocityPointer& velocity, int other) {
-    (void)velocity;
-    (void)other;
+    add_pair_common(sum, is_first, R, a);
+    if constexpr (implicit) {
+      if (a.normal_damping != 0.0 || a.tangential_damping != 0.0)  // elastic and open pairs add nothing
+        add_dashpot(sum, dashpot_of(a), velocity, other);
+    } else {
+      (void)velocity, (void)other;
+    }
+  }
+  // add_pair in its parts: what every touching pair adds (force, torque, couple, heat), and a damped
+  // pair's dashpot C_ij (its tensor, and C_ij v_other). Each goes to its own sums, so the parts may be
+  // added in either order within a pair.
+  static TMS_HD TMS_INLINE void add_pair_common(ParticleSums& sum, bool is_first, double R, const PairActionExplicit& a) {
     if (is_first) sum.force -= a.force;
     else sum.force += a.force;
     sum.torque -= (R - a.half_overlap) * a.torque_direction;  // (a_i n) x (-F_t) and (-a_j n) x F_t
@@ -279,14 +330,70 @@ struct StepPhysics {
       if (is_first) sum.heat += a.heat;
       else sum.heat -= a.heat;
     }
-    if constexpr (implicit) {
-      if (a.normal_damping != 0.0 || a.tangential_damping != 0.0) {  // elastic and open pairs add nothing
-        const Sym3 d = Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
-        sum.damping += d;
-        sum.damping_rhs += d * static_cast<Vec3>(velocity[other]);
-      }
+  }
+  template <class VelocityPointer>
+  static TMS_HD TMS_INLINE void add_dashpot(ParticleSums& sum, const Sym3& d, const VelocityPointer& velocity, int other) {
+    sum.damping += d;
+    sum.damping_rhs += d * static_cast<Vec3>(velocity[other]);
+  }
+  static TMS_HD TMS_INLINE Sym3 dashpot_of(const PairActionImplicit& a) {
+    return Sym3::dashpot(a.normal, a.normal_damping, a.tangential_damping);
+  }
+
+#if TMS_TWO_LANES
+  // ParticleSums with each vector's x and y, and the damping tensor's components two by two in their order
+  // (xx yy | zz xy | xz yz), in the lanes of one register: the host gather's accumulators. add_pair_common
+  // and add_dashpot below give each lane the same operations in the same order as ParticleSums' component
+  // above, so pack, the additions, unpack give ParticleSums' bits (tests/cases/test_core_schedule.hpp).
+  struct PackedSums {
+    detail::TwoLanes force_xy, torque_xy, damping_xx_yy, damping_zz_xy, damping_xz_yz, rhs_xy;
+    double force_z, torque_z, rhs_z, heat;
+  };
+  static TMS_INLINE PackedSums pack(const ParticleSums& s) {
+    using detail::TwoLanes;
+    return {TwoLanes::load(&s.force.x),       TwoLanes::load(&s.torque.x),      TwoLanes::load(&s.damping.xx),
+            TwoLanes::load(&s.damping.zz),    TwoLanes::load(&s.damping.xz),    TwoLanes::load(&s.damping_rhs.x),
+            s.force.z, s.torque.z, s.damping_rhs.z, s.heat};
+  }
+  static TMS_INLINE ParticleSums unpack(const PackedSums& s) {
+    ParticleSums u;
+    s.force_xy.store(&u.force.x, &u.force.y), u.force.z = s.force_z;
+    s.torque_xy.store(&u.torque.x, &u.torque.y), u.torque.z = s.torque_z;
+    u.heat = s.heat;
+    s.damping_xx_yy.store(&u.damping.xx, &u.damping.yy), s.damping_zz_xy.store(&u.damping.zz, &u.damping.xy);
+    s.damping_xz_yz.store(&u.damping.xz, &u.damping.yz);
+    s.rhs_xy.store(&u.damping_rhs.x, &u.damping_rhs.y), u.damping_rhs.z = s.rhs_z;
+    return u;
+  }
+  static TMS_INLINE void add_pair_common(PackedSums& sum, bool is_first, double R, const PairActionExplicit& a) {
+    using detail::TwoLanes;
+    if (is_first) sum.force_xy = sum.force_xy - TwoLanes::load(&a.force.x), sum.force_z -= a.force.z;
+    else sum.force_xy = sum.force_xy + TwoLanes::load(&a.force.x), sum.force_z += a.force.z;
+    const double arm = R - a.half_overlap;
+    sum.torque_xy = sum.torque_xy - TwoLanes::load(&a.torque_direction.x) * TwoLanes::both(arm);
+    sum.torque_z -= a.torque_direction.z * arm;
+    if constexpr (couples) {
+      if (is_first) sum.torque_xy = sum.torque_xy - TwoLanes::load(&a.couple.x), sum.torque_z -= a.couple.z;
+      else sum.torque_xy = sum.torque_xy + TwoLanes::load(&a.couple.x), sum.torque_z += a.couple.z;
+    }
+    if constexpr (Heat::has_pair_mechanisms && heat_in_pass) {
+      if (is_first) sum.heat += a.heat;
+      else sum.heat -= a.heat;
     }
   }
+  template <class VelocityPointer>
+  static TMS_INLINE void add_dashpot(PackedSums& sum, const Sym3& d, const VelocityPointer& velocity, int other) {
+    using detail::TwoLanes;
+    sum.damping_xx_yy = sum.damping_xx_yy + TwoLanes::load(&d.xx);
+    sum.damping_zz_xy = sum.damping_zz_xy + TwoLanes::load(&d.zz);
+    sum.damping_xz_yz = sum.damping_xz_yz + TwoLanes::load(&d.xz);
+    const Vec3 v = static_cast<Vec3>(velocity[other]);  // d * v: (xx vx + xy vy + xz vz, xy vx + yy vy + yz vz, ...)
+    const TwoLanes vx = TwoLanes::both(v.x), vy = TwoLanes::both(v.y), vz = TwoLanes::both(v.z);
+    const TwoLanes dv_xy = TwoLanes::of(d.xx, d.xy) * vx + TwoLanes::of(d.xy, d.yy) * vy + TwoLanes::load(&d.xz) * vz;
+    sum.rhs_xy = sum.rhs_xy + dv_xy;
+    sum.rhs_z += d.xz * v.x + d.yz * v.y + d.zz * v.z;
+  }
+#endif
 
   // Lane r's pair action in every lane of a particle (a schedule with several lanes per particle).
   template <class Lanes>
