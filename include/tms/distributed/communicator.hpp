@@ -166,6 +166,41 @@ class Communicator {
   int rank_ = 0, size_ = 1;
 };
 
+// Where a rank runs: its rank among the ranks of the communicator that share its node (shared memory,
+// MPI_Comm_split_type), how many do, and the node's name (MPI_Get_processor_name). One GPU per rank:
+// tms::select_cuda_device(node_rank(comm).rank) (tms/backend/cuda_device.hpp). Collective.
+struct NodeRank {
+  int rank = 0;      // among the ranks on this node (0, 1, ...: the order of their ranks in comm)
+  int size = 1;      // ranks on this node
+  std::string host;  // the node's name
+};
+inline NodeRank node_rank(const Communicator& comm) {
+  NodeRank n;
+  MPI_Comm node = MPI_COMM_NULL;
+  MPI_Comm_split_type(comm.comm(), MPI_COMM_TYPE_SHARED, comm.rank(), MPI_INFO_NULL, &node);
+  MPI_Comm_rank(node, &n.rank);
+  MPI_Comm_size(node, &n.size);
+  MPI_Comm_free(&node);
+  char name[MPI_MAX_PROCESSOR_NAME] = {};
+  int length = 0;
+  MPI_Get_processor_name(name, &length);
+  n.host.assign(name, static_cast<std::size_t>(length));
+  return n;
+}
+
+// Every rank's text on rank 0, in rank order (empty elsewhere). Collective.
+inline std::vector<std::string> gather_text(const Communicator& comm, const std::string& mine) {
+  const std::vector<long long> length = comm.gather(std::vector<long long>{static_cast<long long>(mine.size())});
+  const std::vector<char> all = comm.gather(std::vector<char>(mine.begin(), mine.end()));
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  for (long long n : length) {
+    out.emplace_back(all.begin() + static_cast<std::ptrdiff_t>(at), all.begin() + static_cast<std::ptrdiff_t>(at + static_cast<std::size_t>(n)));
+    at += static_cast<std::size_t>(n);
+  }
+  return out;
+}
+
 // Runs f on this rank; returns what it threw (nullptr: nothing).
 template <class F>
 std::exception_ptr attempt(F&& f) {

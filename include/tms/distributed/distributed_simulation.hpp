@@ -12,8 +12,8 @@
 // heat sub-step limit, the ghosts' temperatures between sub-steps, the walls' sums); the ghost refresh
 // (ghost_exchange.hpp); one reduction (did a rank fail, must the list be rebuilt). Observables run on
 // rank 0 over the gathered particles (gathered_system.hpp): the one-rank code over the one-rank data.
-// Host backends only for now: the gathers read the particle arrays from the host (a CUDA rank would
-// stage them).
+// Any backend: a CUDA rank (one GPU per rank: tms::select_cuda_device, tms/backend/cuda_device.hpp) packs
+// on its GPU and stages every message through the host (MPI need not be CUDA-aware).
 #pragma once
 
 #include <algorithm>

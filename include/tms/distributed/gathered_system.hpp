@@ -7,6 +7,7 @@
 // Costs O(N) memory and traffic on rank 0 per gather: meant for outputs, not steps.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -92,21 +93,31 @@ class GatheredSystem {
 };
 
 // Every field of the particles marked owned in `view` (local index k has global id ids[k]), as rank 0's
-// arrays of `total` particles in global-id order; an empty arrays object elsewhere. Collective.
+// arrays of `total` particles in global-id order; an empty arrays object elsewhere. The owned particles
+// are packed by a backend loop into a backend buffer and staged through the host (a CUDA rank's arrays
+// live on its GPU; MPI sees host buffers). Collective.
 template <class B, class Storage, class View>
 ParticleArrays<B, Storage> gather_arrays(const Communicator& comm, const B& backend, const View& view,
                                          const std::vector<long long>& ids, const std::vector<unsigned char>& owned,
                                          std::size_t total) {
   using Arrays = ParticleArrays<B, Storage>;
   using packer = FieldPacker<typename Arrays::fields>;
-  constexpr std::size_t width = 1 + packer::width;
-  std::vector<double> mine;
-  for (std::size_t k = 0; k < ids.size(); ++k) {
-    if (!owned[k]) continue;
-    const std::size_t at = mine.size();
-    mine.resize(at + width);
-    mine[at] = static_cast<double>(ids[k]);
-    packer::pack(view, static_cast<int>(k), mine.data() + at + 1);
+  constexpr std::size_t fields = packer::width, width = 1 + fields;
+  std::vector<int> selected;
+  for (std::size_t k = 0; k < ids.size(); ++k)
+    if (owned[k]) selected.push_back(static_cast<int>(k));
+  typename B::template vector<int> on_backend;
+  typename B::template vector<double> packed(selected.size() * fields);
+  from_host(backend, selected, on_backend);
+  const int* sel = raw(on_backend);
+  double* out_buffer = raw(packed);
+  parallel_for(backend, selected.size(), TMS_LAMBDA(std::size_t s) { packer::pack(view, sel[s], out_buffer + s * fields); });
+  const std::vector<double> staged = to_host(backend, packed);
+  std::vector<double> mine(selected.size() * width);
+  for (std::size_t s = 0; s < selected.size(); ++s) {
+    mine[s * width] = static_cast<double>(ids[static_cast<std::size_t>(selected[s])]);
+    std::copy(staged.begin() + static_cast<std::ptrdiff_t>(s * fields), staged.begin() + static_cast<std::ptrdiff_t>((s + 1) * fields),
+              mine.begin() + static_cast<std::ptrdiff_t>(s * width + 1));
   }
   const std::vector<double> all = comm.gather(mine);
   Arrays out;
