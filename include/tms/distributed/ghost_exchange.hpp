@@ -120,8 +120,8 @@ class GhostExchange {
   // Bytes one refresh sends from this rank.
   std::size_t bytes_per_refresh() const { return send_index_.size() * width * sizeof(double); }
 
- private:
-  // The buffers of one kind of refresh (w doubles per particle).
+  // The buffers of one kind of refresh (w doubles per particle). (Public, as exchange: nvcc's extended
+  // lambdas may not live in a function whose signature names a private type.)
   struct Channel {
     vec<double> send, receive;
     std::vector<double> host_send, host_receive;
@@ -135,7 +135,7 @@ class GhostExchange {
     }
   };
 
- public:  // nvcc's extended lambdas may not live in private members
+  // One refresh of a channel (public: nvcc's extended lambdas may not live in private members).
   template <class Packer, class View>
   void exchange(Channel& ch, const Communicator& comm, const B& backend, const View& p) {
     constexpr std::size_t w = Packer::width;
