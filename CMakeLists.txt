@@ -25,7 +25,9 @@ include(CMakeDependentOption)
 
 # ---- options ------------------------------------------------------------------------------------
 option(TMS_ENABLE_CUDA "Build the CUDA (Thrust) backend target tms::cuda and its tests" OFF)
-option(TMS_ENABLE_MPI "Build tms::mpi (tms/distributed/: domain decomposition over MPI) and its tests" OFF)
+set(TMS_ENABLE_MPI OFF CACHE STRING
+    "Build tms::mpi (tms/distributed/: domain decomposition over MPI) and its tests: ON, OFF, or AUTO (where MPI is found)")
+set_property(CACHE TMS_ENABLE_MPI PROPERTY STRINGS ON OFF AUTO)
 option(TMS_BUILD_TESTS "Build the doctest suites and header checks" ${PROJECT_IS_TOP_LEVEL})
 option(TMS_BUILD_EXAMPLES "Build the example programs (build/bin/tms-*)" ${PROJECT_IS_TOP_LEVEL})
 option(TMS_BUILD_BENCHMARKS "Build the Google Benchmark drivers" ${PROJECT_IS_TOP_LEVEL})
@@ -151,8 +153,19 @@ if(TARGET tomlplusplus::tomlplusplus)
   list(APPEND _tms_components toml)
 endif()
 
-if(TMS_ENABLE_MPI)
+set(_tms_with_mpi OFF)
+if(TMS_ENABLE_MPI STREQUAL "AUTO")  # the cuda preset's: the CUDA ranks' build where MPI is installed
+  find_package(MPI QUIET COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(_tms_with_mpi ON)
+  else()
+    message(STATUS "tms: TMS_ENABLE_MPI=AUTO: no MPI found (scripts/install-deps --mpi): tms::mpi is not built")
+  endif()
+elseif(TMS_ENABLE_MPI)
   find_package(MPI REQUIRED COMPONENTS CXX)  # Debian: libopenmpi-dev openmpi-bin (scripts/install-deps --mpi)
+  set(_tms_with_mpi ON)
+endif()
+if(_tms_with_mpi)
   add_library(tms_mpi INTERFACE)  # the distributed layer: tms/distributed/*.hpp
   add_library(tms::mpi ALIAS tms_mpi)
   set_target_properties(tms_mpi PROPERTIES EXPORT_NAME mpi)
@@ -215,7 +228,7 @@ endif()
 # Everything the CUDA build produces, in one target (`cmake --build --preset cuda` builds only this).
 if(TMS_ENABLE_CUDA)
   add_custom_target(tms_cuda_binaries)
-  foreach(_t tms_tests_cuda tms_bench_cuda)
+  foreach(_t tms_tests_cuda tms_bench_cuda tms_tests_mpi_cuda)
     if(TARGET ${_t})
       add_dependencies(tms_cuda_binaries ${_t})
     endif()
@@ -228,7 +241,7 @@ if(PROJECT_IS_TOP_LEVEL)
     set(_tms_components_text "none (no Google Benchmark, no toml++)")
   endif()
   message(STATUS "tms ${PROJECT_VERSION}: build type ${CMAKE_BUILD_TYPE}; CUDA ${TMS_ENABLE_CUDA}; "
-                 "Thrust-OMP ${TMS_ENABLE_THRUST_OMP}; MPI ${TMS_ENABLE_MPI}; tests ${TMS_BUILD_TESTS}; "
+                 "Thrust-OMP ${TMS_ENABLE_THRUST_OMP}; MPI ${_tms_with_mpi}; tests ${TMS_BUILD_TESTS}; "
                  "examples ${TMS_BUILD_EXAMPLES}; benchmarks ${TMS_BUILD_BENCHMARKS}; "
                  "optional components: ${_tms_components_text}")
 endif()

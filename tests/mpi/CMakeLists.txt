@@ -1,10 +1,32 @@
 # tests/mpi: the distributed layer (tms::mpi) in one doctest program, run by ctest under mpiexec with
 # 1, 2, 3 and 4 ranks (oversubscribed on a 2-core machine: one OpenMP thread per rank). Every rank
-# compares its results with a plain one-rank Simulation, bit for bit.
+# compares its results with a plain one-rank Simulation on the same backend, bit for bit. The cases
+# (distributed_cases.hpp) run on the OpenMP backend and, with the CCCL headers (tms::cuda_on_cpu), on
+# the CUDA backend over Thrust's OpenMP system too; a CUDA build compiles them for the GPU
+# (tms_tests_mpi_cuda, test_distributed_cuda.cu: part of tms_cuda_binaries, run by scripts/gpu-mpi run).
 add_executable(tms_tests_mpi test_distributed.cpp)
 target_include_directories(tms_tests_mpi PRIVATE "${PROJECT_SOURCE_DIR}/tests")
 target_link_libraries(tms_tests_mpi PRIVATE tms::mpi tms::openmp doctest::doctest)
+if(TARGET tms::cuda_on_cpu)
+  target_link_libraries(tms_tests_mpi PRIVATE tms::cuda_on_cpu)
+else()
+  message(STATUS "tests/mpi: no CCCL headers: the MPI cases run on the OpenMP backend only")
+endif()
 tms_target_warnings(tms_tests_mpi)
+if(TARGET tms::cuda AND CMAKE_CUDA_COMPILER)
+  add_executable(tms_tests_mpi_cuda test_distributed_cuda.cu)
+  target_include_directories(tms_tests_mpi_cuda PRIVATE "${PROJECT_SOURCE_DIR}/tests")
+  target_link_libraries(tms_tests_mpi_cuda PRIVATE tms::mpi tms::cuda tms::openmp doctest::doctest)
+  tms_target_warnings(tms_tests_mpi_cuda)
+  # For GPU machines (label cuda: the mpi preset's tests never include it): one rank and two sharing the GPUs.
+  foreach(_ranks 1 2)
+    add_test(NAME tms_tests_mpi_cuda_np${_ranks}
+             COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} ${_ranks} ${MPIEXEC_PREFLAGS}
+                     $<TARGET_FILE:tms_tests_mpi_cuda> ${MPIEXEC_POSTFLAGS})
+    set_tests_properties(tms_tests_mpi_cuda_np${_ranks} PROPERTIES LABELS cuda TIMEOUT 900
+                         ENVIRONMENT "OMPI_MCA_rmaps_base_oversubscribe=1;OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endforeach()
+endif()
 
 # Open MPI refuses more ranks than cores, and root, unless told (CI runs as root on 2 cores); other
 # MPIs ignore these variables.
