@@ -4,7 +4,8 @@
 # In a CUDA build (TMS_ENABLE_CUDA) tms-fire is instead tms_example_fast_firing_cuda: the same .cpp
 # files (host compiler, toml++) plus run_cuda.cu (nvcc, the CUDA path), with TMS_FIRE_WITH_CUDA, so
 # that one binary has --backend openmp and --backend cuda; tms_cuda_binaries builds it too. With
-# TMS_ENABLE_MPI (the mpi preset) tms-fire links tms::mpi and runs under mpirun (TMS_FIRE_WITH_MPI).
+# TMS_ENABLE_MPI (the mpi preset; AUTO in the cuda preset) tms-fire links tms::mpi and runs under mpirun
+# (TMS_FIRE_WITH_MPI), with --backend cuda too in a CUDA build (one GPU per rank).
 file(GLOB _tms_example_mains CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/*/main.cpp")
 list(SORT _tms_example_mains)
 
@@ -81,7 +82,7 @@ foreach(_main IN LISTS _tms_example_mains)
   target_link_libraries(${_target} PRIVATE tms::openmp)
   if(_name STREQUAL "fast_firing")
     target_link_libraries(${_target} PRIVATE tomlplusplus::tomlplusplus CLI11::CLI11 fmt::fmt)
-    if(TARGET tms::mpi AND NOT _target STREQUAL "tms_example_fast_firing_cuda")  # TMS_ENABLE_MPI: under mpirun (fire_mpi.hpp; host ranks)
+    if(TARGET tms::mpi)  # TMS_ENABLE_MPI: under mpirun (fire_mpi.hpp; in a CUDA build on CUDA ranks too)
       target_link_libraries(${_target} PRIVATE tms::mpi)
       target_compile_definitions(${_target} PRIVATE TMS_FIRE_WITH_MPI)
     endif()

@@ -78,13 +78,8 @@ inline int run_here(const Options& opt) {
     const tms::Scenario sc = resolve_scenario(opt);
     const std::string resolved = tms::scenario_to_toml(sc);
 #if defined(TMS_FIRE_WITH_MPI)
-    if (opt.backend == "cuda" && mpi::world().size() > 1)
-      throw tms::ScenarioError("--backend cuda: not under mpirun with more than one rank (the distributed layer runs host ranks "
-                               "only, docs/distributed.md); use --backend openmp, or one rank");
-    if (opt.backend != "cuda") {  // the other ranks take the scenario (and serve the run)
-      mpi::order(mpi::Command::scenario);
-      (void)mpi::world().broadcast(resolved);
-    }
+    mpi::order(mpi::Command::scenario);  // the other ranks take the scenario (and serve the run)
+    (void)mpi::world().broadcast(resolved);
 #endif
     if (opt.backend == "cuda") {
 #if defined(TMS_FIRE_WITH_CUDA)
@@ -113,6 +108,13 @@ inline int serve(const Options& opt) {
   const std::string resolved = mpi::world().broadcast(std::string());
   try {
     const tms::Scenario sc = tms::parse_scenario(resolved, "the scenario from rank 0");
+    if (opt.backend == "cuda") {  // every rank parses the same command line
+#if defined(TMS_FIRE_WITH_CUDA)
+      return serve_cuda(opt, sc);
+#else
+      return mpi::wait_for_quit();  // rank 0 refuses it (built without CUDA)
+#endif
+    }
     return with_model(sc, [&]<class Props, int Powders, bool WithWalls>() {
       return serve_with<tms::OpenMP, Props, Powders, WithWalls>(tms::OpenMP{opt.threads}, opt, sc);
     });
