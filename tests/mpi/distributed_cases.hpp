@@ -31,7 +31,7 @@
 #if defined(TMS_MPI_TEST_CUDA)
 #include <tms/backend/cuda.hpp>
 #include <tms/backend/cuda_device.hpp>
-TYPE_TO_STRING(tms::Cuda);
+TYPE_TO_STRING_AS(tms::Cuda::name, tms::Cuda);  // "cuda", or "cuda(thrust-omp)" over Thrust's OpenMP system
 #endif
 TYPE_TO_STRING(tms::OpenMP);
 
