@@ -509,6 +509,31 @@ TEST_CASE_TEMPLATE("Distributed: bad input on one rank stops every rank with its
   CHECK(message.find("particle 57 has radius") != std::string::npos);
 }
 
+TEST_CASE("Distributed: node_rank numbers the ranks of a node 0, 1, ... and gather_text collects every rank's text in order") {
+  const Communicator world;
+  const tms::distributed::NodeRank node = tms::distributed::node_rank(world);
+  const std::vector<std::string> texts =
+      tms::distributed::gather_text(world, std::to_string(node.rank) + "/" + std::to_string(node.size) + "@" + node.host);
+  const std::vector<std::string> ranks = tms::distributed::gather_text(world, std::string(static_cast<std::size_t>(world.rank()), 'x'));
+  CHECK(node.size >= 1);
+  CHECK(!node.host.empty());
+  if (world.root()) {
+    REQUIRE(texts.size() == static_cast<std::size_t>(world.size()));
+    REQUIRE(ranks.size() == texts.size());
+    std::set<std::string> hosts;
+    std::vector<int> seen;
+    for (std::size_t r = 0; r < texts.size(); ++r) {
+      CHECK(ranks[r] == std::string(r, 'x'));  // rank r's text at r, the empty one of rank 0 included
+      const std::size_t slash = texts[r].find('/'), at = texts[r].find('@');
+      seen.push_back(std::stoi(texts[r].substr(0, slash)));
+      CHECK(std::stoi(texts[r].substr(slash + 1, at - slash - 1)) == world.size());  // the tests run on one node
+      hosts.insert(texts[r].substr(at + 1));
+    }
+    CHECK(hosts.size() == 1);
+    for (std::size_t r = 0; r < seen.size(); ++r) CHECK(seen[r] == static_cast<int>(r));  // in rank order on one node
+  }
+}
+
 namespace tms_test {
 
 // The MPI suite's main: MPI, then (with the CUDA backend) each rank's GPU, chosen from its rank on its
