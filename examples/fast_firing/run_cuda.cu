@@ -47,14 +47,12 @@ bool choose_gpus(const Options& opt) {
 #else
 // A clear message instead of a failure deep in the first kernel launch or allocation.
 void require_gpu() {
-  int count = 0;
-  const cudaError_t e = cudaGetDeviceCount(&count);
-  if (e != cudaSuccess)
-    throw std::runtime_error(std::string("--backend cuda: no usable CUDA GPU (cudaGetDeviceCount: ") + cudaGetErrorName(e) +
-                             ": " + cudaGetErrorString(e) + "); run on a machine with an NVIDIA GPU and driver, or use "
-                             "--backend openmp");
-  if (count < 1)
-    throw std::runtime_error("--backend cuda: no CUDA GPU found (cudaGetDeviceCount = 0); use --backend openmp");
+  try {
+    (void)tms::select_cuda_device(0);  // device 0, CUDA's default: the checks and the CUDA runtime's words
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(std::string("--backend cuda: ") + e.what() +
+                             "; run on a machine with an NVIDIA GPU and driver, or use --backend openmp");
+  }
 }
 #endif
 

@@ -349,6 +349,12 @@ struct StepPhysics {
     detail::TwoLanes force_xy, torque_xy, damping_xx_yy, damping_zz_xy, damping_xz_yz, rhs_xy;
     double force_z, torque_z, rhs_z, heat;
   };
+  // TwoLanes::load reads two neighbouring members: Vec3's x, y and Sym3's (xx, yy), (zz, xy), (xz, yz).
+  static_assert(offsetof(Vec3, y) == offsetof(Vec3, x) + sizeof(double), "PackedSums: Vec3's x and y adjacent");
+  static_assert(offsetof(Sym3, yy) == offsetof(Sym3, xx) + sizeof(double) &&
+                    offsetof(Sym3, xy) == offsetof(Sym3, zz) + sizeof(double) &&
+                    offsetof(Sym3, yz) == offsetof(Sym3, xz) + sizeof(double),
+                "PackedSums: Sym3's components in the order xx yy zz xy xz yz");
   static TMS_INLINE PackedSums pack(const ParticleSums& s) {
     using detail::TwoLanes;
     return {TwoLanes::load(&s.force.x),       TwoLanes::load(&s.torque.x),      TwoLanes::load(&s.damping.xx),
