@@ -39,6 +39,7 @@ struct Plan {
   bool estimated = false;  // a dry run of a large generated sample: counts estimated, not generated
   std::size_t particles = 0, outer = 0, pores = 0;
   double numerical_diameter = 0;  // d_num: the scenario's diameter (generated) or the read body's
+  double body_half_extent = 0;    // L, surface to centre: min(diameter, height) / 2 of the scenario's or the read body's cylinder
   tms::Scenario::ThermalScaling scaling;
   double unscaled_radius = 0, mean_radius = 0, green_overlap = 0;
   double thermal_limit = 0;  // min C_i / sum G_i at the start [s]
@@ -141,6 +142,7 @@ Plan estimate(const tms::Scenario& sc) {
   const tms::Cylinder c{{0, 0, 0}, 0.5 * sc.sample.diameter, sc.sample.height};
   p.outer = sc.sample.outer_layer == "paper" ? tms::outer_layer_count(c, R0) : 0;
   p.numerical_diameter = sc.sample.diameter;
+  p.body_half_extent = 0.5 * std::min(sc.sample.diameter, sc.sample.height);
   p.scaling = sc.thermal_scaling(p.numerical_diameter);
   p.unscaled_radius = R0;
   p.mean_radius = Rs;
@@ -168,6 +170,7 @@ inline tms::TimeScaleInput time_scale_input(const tms::Scenario& sc, const Plan&
   in.green_overlap = p.green_overlap;
   in.thermal_limit = std::isfinite(p.thermal_limit) ? p.thermal_limit : 0.0;
   in.heat_substeps = HeatIntegration::max_substeps;
+  in.body_half_extent = p.body_half_extent;
   return in;
 }
 
@@ -186,6 +189,12 @@ void measure(Plan& p, const tms::Scenario& sc, Sim& sim, const tms::ParticleSet&
   if (!(p.green_overlap > 0)) p.green_overlap = 1e-3 * p.mean_radius;
   p.green_overlap = std::min(p.green_overlap, 0.5 * p.mean_radius);
   p.thermal_limit = sim.max_stable_heat_step();
+  if (sc.sample.source == "generate") {
+    p.body_half_extent = 0.5 * std::min(sc.sample.diameter, sc.sample.height);
+  } else {
+    const tms::Cylinder body = tms::bounding_cylinder(green, 0, 0);
+    p.body_half_extent = 0.5 * std::min(2.0 * body.radius, body.height);
+  }
   add_time_scales(p, sc);
 }
 

@@ -141,6 +141,38 @@ void check_free_pair(double T, double dt, double lag) {
   CHECK(c[0].state.regime == tms::Regime::sintering_repulsion);
 }
 
+
+// A straight chain of n equal spheres on the x axis, neighbours overlapping by `overlap`, at rest, at T.
+inline tms::ParticleSet sphere_chain(std::size_t n, double R, double overlap, double T) {
+  tms::ParticleSet ps;
+  const double d = 2 * R - overlap;
+  for (std::size_t k = 0; k < n; ++k) ps.add({(static_cast<double>(k) - 0.5 * static_cast<double>(n - 1)) * d, 0, 0}, R, {}, {}, T);
+  return ps;
+}
+
+// A free chain of n spheres sintering at T from the green overlap 2.97 % R, to t_end: the ratio of its
+// length's contraction to the quasi-static one, (n - 1) (delta(t) - delta_0) with every contact a free
+// pair (the chain's ends carry no force, so no contact does: each follows the delta^3 law).
+template <class B>
+double chain_contraction_ratio(std::size_t n, double mass_scale, double dt, double t_end, double T) {
+  using Law = tms::TmsContact<>;
+  const Law::Params law = Law::make();
+  const double R = radius, d0 = 0.0297 * R;
+  const double D = tms::ParhamiMcMeeking::diffusion_parameter(law.sintering, T);
+  const double K = 3.0 * law.sintering.alpha * law.sintering.surface_energy * D / (2.0 * R);  // d(delta^3)/dt
+  tms::SimulationConfig cfg = model_config(dt);
+  cfg.mass_scale = mass_scale;
+  tms::Simulation<B, Law> sim(B{}, sphere_chain(n, R, d0, T), law, {}, cfg);
+  const double length0 = 2 * R * static_cast<double>(n) - d0 * static_cast<double>(n - 1);
+  sim.run(static_cast<std::size_t>(std::lround(t_end / dt)));
+  const tms::ParticleSet p = sim.particles();
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const tms::Vec3& x : p.position) lo = std::fmin(lo, x.x), hi = std::fmax(hi, x.x);
+  const double contraction = length0 - (hi - lo + 2 * R);
+  const double quasi_static = static_cast<double>(n - 1) * (std::cbrt(d0 * d0 * d0 + K * sim.time()) - d0);
+  return contraction / quasi_static;
+}
+
 }  // namespace tms_test_sintering
 
 TEST_CASE_TEMPLATE("sintering: two free spheres at 1350 C follow the delta^3 law to delta_max, then settle smoothly", B,
@@ -253,4 +285,47 @@ TEST_CASE_TEMPLATE("sintering: the time-scale report of a running simulation, an
   CHECK(r.time_step == 1e-3);
   tms::Simulation<B, Law> coarse(B{}, two_spheres(R, 0.0297 * R, T, T), Law::make(), {}, model_config(0.05));
   CHECK_THROWS_WITH_AS(tms::time_scales_of(coarse, T), doctest::Contains("elastic limit"), std::invalid_argument);
+}
+
+TEST_CASE_TEMPLATE("sintering: a free chain lags the quasi-static contraction by the mass scaling's inertia, as the "
+                   "time-scale report's body inertia says", B, TMS_TEST_BACKENDS) {
+  // Quasi-statically every contact of a free chain is a free pair, so the chain contracts by (n - 1) times a
+  // pair's approach whatever its length. With inertia, the ends move first and the pull reaches the middle by
+  // momentum diffusion through the dashpots, in a time ~ (n/2)^2 m*/c_n: a long chain lags where a short one
+  // does not, and a smaller S_m removes the lag (docs/sintering.md, "Inertia").
+  using namespace tms_test_sintering;
+  const double T = 1350 + celsius, R = radius;
+  const tms::TmsContact<>::Params law = tms::TmsContact<>::make();
+  auto fraction = [&](std::size_t n, double mass_scale) {
+    tms::TimeScaleInput in;
+    in.radius = R;
+    in.mass_scale = mass_scale;
+    in.time_step = 1e-4;
+    in.temperature = T;
+    in.green_overlap = 0.0297 * R;
+    in.body_half_extent = static_cast<double>(n) * R;  // half the chain: n/2 particle diameters
+    return tms::time_scales(law, in);
+  };
+  // the paper's S_m: a pair follows (its lag m*/c_n = 2.7 s, above), a chain of 16 does not
+  const tms::TimeScaleReport long_paper = fraction(16, 1.8e19), long_small = fraction(16, 1.8e16);
+  CHECK(long_paper.body_inertial_fraction == tms_test::rel(64 * 2.695 / 184.0).epsilon(0.01));
+  CHECK_FALSE(long_paper.body_inertia_negligible);
+  CHECK(long_paper.body_mass_scale_limit == tms_test::rel(1.8e19 * 0.1 / long_paper.body_inertial_fraction).epsilon(1e-12));
+  CHECK(long_small.body_inertia_negligible);
+  CHECK(long_paper.text.find("body inertia") != std::string::npos);
+  CHECK(long_paper.text.find("NOT negligible") != std::string::npos);
+
+  const double t_end = 20.0;  // each contact from 0.030 R to 0.15 R quasi-statically
+  const double pair = chain_contraction_ratio<B>(2, 1.8e19, 1e-3, t_end, T);
+  const double mid_chain = chain_contraction_ratio<B>(8, 1.8e19, 1e-3, t_end, T);
+  const double long_chain = chain_contraction_ratio<B>(16, 1.8e19, 1e-3, t_end, T);
+  const double long_light = chain_contraction_ratio<B>(16, 1.8e16, 2e-4, t_end, T);
+  INFO("contraction / quasi-static at 20 s: pair " << pair << ", 8 at S_m 1.8e19 " << mid_chain << ", 16 " << long_chain
+                                                   << ", 16 at 1.8e16 " << long_light);
+  CHECK(pair == tms_test::rel(1.0).epsilon(0.01));  // the pair's own lag of a few m*/c_n, early
+  CHECK(mid_chain < pair);                           // the lag grows with the length
+  CHECK(long_chain < mid_chain);
+  CHECK(long_chain < 0.8);                           // the 16-chain at the paper's S_m lags by more than 20 %
+  CHECK(long_light == tms_test::rel(1.0).epsilon(0.01));  // 1000x lighter: quasi-static again
+  CHECK(long_light > long_chain + 0.25);
 }

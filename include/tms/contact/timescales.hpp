@@ -15,6 +15,11 @@
 //                            from the free-pair law delta^3 = delta_0^3 + 3 alpha gamma_s Delta_b t/(2R)
 //   inertia                  the lag ~ m*/c_n(green) against the time to delta_max, and the Henrich et
 //                            al. bound m <= 8.6e-11 R^8 / (gamma_s Delta_b^2) (MODEL.md 3.2, dimensional)
+//   body inertia             (L/2R)^2 m*/c_n(green), L the distance from the body's surface to its centre:
+//                            a free body's contraction starts at its surface and reaches the interior by
+//                            momentum diffusion through the dashpot network (diffusivity ~ c_n (2R)^2/m*),
+//                            so the lag grows with the square of the body's size in particles. Against the
+//                            time to delta_max: negligible below 0.1 (measured: docs/sintering.md, "Inertia")
 //
 // time_scales() returns the numbers and a formatted multi-line text, and throws std::invalid_argument
 // with the numbers when the step is unstable (elastic limit, thermal limit if given, or the viscous limit
@@ -44,6 +49,8 @@ struct TimeScaleInput {
   double thermal_limit = 0;        // stable heat step min C_i / sum G_ij [s]; 0: not given
   double max_coordination = 12;    // z in the packing bounds (12: dense packing of equal spheres)
   bool implicit_viscosity = true;  // the integrator treats c_n, c_t implicitly (tms does)
+  double body_half_extent = 0;     // L: the distance from the body's surface to its centre [m] (a cylinder:
+                                   // min(diameter, height) / 2); 0: not given (no body-inertia estimate)
   std::size_t heat_substeps = 0;   // heat on its own clock (tms::HeatSubsteps): at most this many sub-steps per
                                    // step of at most 0.9 of the thermal limit; 0: the explicit update (dt below it)
 };
@@ -66,11 +73,20 @@ struct TimeScaleReport {
   double henrich_mass_scale_limit = 0;       // the same as a limit on S_m
   bool henrich_satisfied = false;            // S_m m <= henrich_mass_limit
   bool inertia_negligible = false;           // lag below 5 % of the time to delta_max (true once at delta_max)
+  double body_inertial_time = 0;             // (L/2R)^2 m*/c_n(green) [s]; 0 if L is not given
+  double body_inertial_fraction = 0;         // body_inertial_time / time_to_max_overlap (0 if either is 0)
+  bool body_inertia_negligible = true;       // fraction below body_inertia_threshold (true if not given)
+  double body_mass_scale_limit = 0;          // the S_m at which the fraction is the threshold (0 if not given)
   bool at_max_overlap = false;               // delta_0 >= delta_max: a resumed run whose largest contact is there
   double thermal_limit = 0;                  // as given (0: not given) [s]
   double time_step = 0;                      // dt [s]
   std::string text;                          // the report, one quantity a line
 };
+
+// The body-inertia fraction below which its lag is negligible: measured on isothermal bodies of 3, 6 and
+// 9 um at 1350 °C (their densification at 50 s against the lightest mass scaling's), fractions 0.008-0.08
+// lag by under 0.5 %, 0.32 by 4 %, 0.72-0.80 by 14-16 %, 3.2 by 55 %, 7.2 by 71 % (docs/sintering.md, "Inertia").
+inline constexpr double body_inertia_threshold = 0.1;
 
 namespace detail {
 template <class... A>
@@ -97,6 +113,8 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
   need(in.green_overlap > 0 && in.green_overlap < in.radius, "green_overlap", in.green_overlap, "0 < delta_0 < R");
   need(in.thermal_limit >= 0, "thermal_limit", in.thermal_limit, ">= 0 s (0: not given)");
   need(in.max_coordination >= 1, "max_coordination", in.max_coordination, ">= 1");
+  need(in.body_half_extent >= 0 && std::isfinite(in.body_half_extent), "body_half_extent", in.body_half_extent,
+       "finite and >= 0 m (0: not given)");
 
   using PM = ParhamiMcMeeking;
   const double pi = std::numbers::pi;
@@ -138,6 +156,14 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
   r.time_to_max_overlap = r.at_max_overlap ? 0.0 : (dmax * dmax * dmax - d0 * d0 * d0) / (3.0 * rate_constant);
   r.inertial_lag_fraction = r.at_max_overlap ? 0.0 : r.viscous_relaxation_green / r.time_to_max_overlap;
   r.inertia_negligible = r.inertial_lag_fraction < 0.05;
+  if (in.body_half_extent > 0) {
+    const double n = in.body_half_extent / (2.0 * R);  // the body's half extent in particle diameters
+    r.body_inertial_time = n * n * r.viscous_relaxation_green;
+    r.body_inertial_fraction = r.at_max_overlap ? 0.0 : r.body_inertial_time / r.time_to_max_overlap;
+    r.body_inertia_negligible = r.body_inertial_fraction < body_inertia_threshold;
+    r.body_mass_scale_limit =
+        r.body_inertial_fraction > 0 ? in.mass_scale * body_inertia_threshold / r.body_inertial_fraction : 0.0;
+  }
   r.henrich_mass_limit = 8.6e-11 * std::pow(R, 8) / (law.sintering.surface_energy * D * D);
   r.henrich_mass_scale_limit = r.henrich_mass_limit / real_mass;
   r.henrich_satisfied = m <= r.henrich_mass_limit;
@@ -172,15 +198,26 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
     t += detail::format_line("  sintering time delta/(d delta/dt)  %.4g s at the start; the largest contact is at delta_max "
                              "already (delta_0/R = %.4f >= %.4f)\n",
                              r.sintering_time, d0 / R, dmax / R);
-    t += detail::format_line("  inertia: lag ~ m*/c_n(delta_0) = %.3g s; no time to delta_max left to compare it with\n",
+    t += detail::format_line("  pair inertia: lag ~ m*/c_n(delta_0) = %.3g s; no time to delta_max left to compare it with\n",
                              r.viscous_relaxation_green);
   } else {
     t += detail::format_line("  sintering time delta/(d delta/dt)  %.4g s at the start; %.4g s from delta_0 to delta_max\n",
                              r.sintering_time, r.time_to_max_overlap);
-    t += detail::format_line("  inertia: lag ~ m*/c_n(delta_0) = %.3g s = %.3g %% of the time to delta_max: %s\n",
+    t += detail::format_line("  pair inertia: lag ~ m*/c_n(delta_0) = %.3g s = %.3g %% of the time to delta_max: %s\n",
                              r.viscous_relaxation_green, 100.0 * r.inertial_lag_fraction,
                              r.inertia_negligible ? "negligible" : "NOT negligible (lower S_m)");
   }
+  if (in.body_half_extent > 0 && !r.at_max_overlap)
+    t += detail::format_line("  body inertia: (L/2R)^2 m*/c_n = %.3g s (L = %.3g m, %.1f particle diameters) = %.3g of the time "
+                             "to delta_max: %s\n",
+                             r.body_inertial_time, in.body_half_extent, in.body_half_extent / (2.0 * R),
+                             r.body_inertial_fraction,
+                             r.body_inertia_negligible
+                                 ? "negligible"
+                                 : detail::format_line("NOT negligible: the interior's densification lags; S_m <= %.2g "
+                                                       "makes it so (the elastic step falls as sqrt(S_m))",
+                                                       r.body_mass_scale_limit)
+                                       .c_str());
   t += detail::format_line("  Henrich bound m <= 8.6e-11 R^8/(gamma_s Delta_b^2) = %.3g kg, i.e. S_m <= %.3g: %s\n",
                            r.henrich_mass_limit, r.henrich_mass_scale_limit,
                            r.henrich_satisfied ? "met" : "violated (the lag above is what it costs)");
@@ -259,8 +296,9 @@ inline double round_time_step(double bound, double period = 0) {
 
 // The same report for a Simulation running TmsContact<> (host): the smallest radius (the most
 // restrictive), the run's density, S_m and dt, the largest overlap of the contacts present now as the
-// green overlap, the heat step limit of its heat model (none if it has no pair mechanism) and whether
-// it integrates the viscosity implicitly. `temperature` is the hold (highest) sintering temperature.
+// green overlap, the heat step limit of its heat model (none if it has no pair mechanism), whether it
+// integrates the viscosity implicitly, and as the body's half extent L half the smallest side of the
+// spheres' bounding box. `temperature` is the hold (highest) sintering temperature.
 template <class Sim>
   requires std::same_as<typename Sim::law_type, TmsContact<>>
 TimeScaleReport time_scales_of(Sim& sim, double temperature, double max_coordination = 12) {
@@ -269,6 +307,13 @@ TimeScaleReport time_scales_of(Sim& sim, double temperature, double max_coordina
   TimeScaleInput in;
   in.radius = p.radius[0];
   for (double r : p.radius) in.radius = std::fmin(in.radius, r);
+  Vec3 lo = p.position[0], hi = p.position[0];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& x = p.position[i];
+    lo = {std::fmin(lo.x, x.x - p.radius[i]), std::fmin(lo.y, x.y - p.radius[i]), std::fmin(lo.z, x.z - p.radius[i])};
+    hi = {std::fmax(hi.x, x.x + p.radius[i]), std::fmax(hi.y, x.y + p.radius[i]), std::fmax(hi.z, x.z + p.radius[i])};
+  }
+  in.body_half_extent = 0.5 * std::fmin(hi.x - lo.x, std::fmin(hi.y - lo.y, hi.z - lo.z));
   in.density = sim.config().density;
   in.mass_scale = sim.config().mass_scale;
   in.time_step = sim.time_step();
