@@ -1,6 +1,6 @@
 // The distributed layer's step against the plain Simulation's, for strong scaling on the host:
 //   mpiexec -n R build-mpi/bin/tms_bench_mpi [--benchmark_filter=...]     (OMP_NUM_THREADS=1 per rank)
-//   BM_DistributedStep_TmsConduction/N: one step of tms::distributed::DistributedSimulation on every rank
+//   BM_DistributedStep_TmsConduction/N/axis: one step of tms::distributed::DistributedSimulation on every rank
 //     of MPI_COMM_WORLD (migration when due, the local step, the ghost refresh, the one reduction);
 //   BM_Step_TmsConduction/N: the plain tms::Simulation on each rank alone (the one-rank baseline; run it
 //     with -n 1).
@@ -61,11 +61,15 @@ void time_collective(benchmark::State& state, std::size_t n, Run&& run) {
       static_cast<double>(n * steps_per_iteration), benchmark::Counter::kIsIterationInvariantRate);
 }
 
+// state.range(1): the slabs' axis (-1: the longest, z, along the temperature ramp, so the ranks at the top
+// hold the sintering contacts; 0: x, across it, so every slab holds both regimes).
 void BM_DistributedStep_TmsConduction(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
   const tms::distributed::Communicator world;
+  tms::distributed::DistributedOptions options;
+  options.axis = static_cast<int>(state.range(1));
   tms::distributed::DistributedSimulation<tms::OpenMP, Law, Heat> sim(world, tms::OpenMP{}, bed_across_t_min(n),
-                                                                      Law::make(), heat(), config());
+                                                                      Law::make(), heat(), config(), options);
   sim.run(3);  // warm
   time_collective(state, n, [&] { sim.run(steps_per_iteration); });
   state.counters["ranks"] = world.size();
@@ -73,7 +77,12 @@ void BM_DistributedStep_TmsConduction(benchmark::State& state) {
   state.counters["ghost_bytes_per_step"] =
       static_cast<double>(world.sum(static_cast<long long>(sim.stats().ghost_bytes_per_step)));
 }
-BENCHMARK(BM_DistributedStep_TmsConduction)->Arg(100000)->Iterations(5)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DistributedStep_TmsConduction)
+    ->Args({100000, -1})
+    ->Args({100000, 0})
+    ->Iterations(5)
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 void BM_Step_TmsConduction(benchmark::State& state) {
   const std::size_t n = static_cast<std::size_t>(state.range(0));
