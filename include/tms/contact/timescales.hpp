@@ -207,17 +207,18 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
                              r.viscous_relaxation_green, 100.0 * r.inertial_lag_fraction,
                              r.inertia_negligible ? "negligible" : "NOT negligible (lower S_m)");
   }
-  if (in.body_half_extent > 0 && !r.at_max_overlap)
+  if (in.body_half_extent > 0 && !r.at_max_overlap) {
     t += detail::format_line("  body inertia: (L/2R)^2 m*/c_n = %.3g s (L = %.3g m, %.1f particle diameters) = %.3g of the time "
-                             "to delta_max: %s\n",
+                             "to delta_max: ",
                              r.body_inertial_time, in.body_half_extent, in.body_half_extent / (2.0 * R),
-                             r.body_inertial_fraction,
-                             r.body_inertia_negligible
-                                 ? "negligible"
-                                 : detail::format_line("NOT negligible: the interior's densification lags; S_m <= %.2g "
-                                                       "makes it so (the elastic step falls as sqrt(S_m))",
-                                                       r.body_mass_scale_limit)
-                                       .c_str());
+                             r.body_inertial_fraction);
+    t += r.body_inertia_negligible
+             ? std::string("negligible\n")
+             : detail::format_line("NOT negligible where the whole body sinters at once (a hot start, a hold): its interior "
+                                   "lags; S_m <= %.2g makes it so (the elastic step falls as sqrt(S_m)); a firing paced by "
+                                   "its heating feels less (docs/sintering.md, \"Inertia\")\n",
+                                   r.body_mass_scale_limit);
+  }
   t += detail::format_line("  Henrich bound m <= 8.6e-11 R^8/(gamma_s Delta_b^2) = %.3g kg, i.e. S_m <= %.3g: %s\n",
                            r.henrich_mass_limit, r.henrich_mass_scale_limit,
                            r.henrich_satisfied ? "met" : "violated (the lag above is what it costs)");
