@@ -130,6 +130,14 @@ inline double numerical_diameter(const tms::Scenario& sc, const tms::ParticleSet
   return sc.sample.source == "generate" ? sc.sample.diameter : 2.0 * tms::bounding_cylinder(green, 0, 0).radius;
 }
 
+// L of the time-scale report's body inertia, surface to centre: min(diameter, height) / 2 of a generated
+// sample's cylinder, or of the cylinder about the z axis that encloses a read body.
+inline double body_half_extent(const tms::Scenario& sc, const tms::ParticleSet& green) {
+  if (sc.sample.source == "generate") return 0.5 * std::min(sc.sample.diameter, sc.sample.height);
+  const tms::Cylinder body = tms::bounding_cylinder(green, 0, 0);
+  return 0.5 * std::min(2.0 * body.radius, body.height);
+}
+
 // The dry run's estimates for a generated sample too large to generate: counts from the packing
 // fraction, the green overlap from the radius scaling, the thermal limit C/(z G) with z = 6 green
 // contacts at T_0 (conduction only).
@@ -142,7 +150,7 @@ Plan estimate(const tms::Scenario& sc) {
   const tms::Cylinder c{{0, 0, 0}, 0.5 * sc.sample.diameter, sc.sample.height};
   p.outer = sc.sample.outer_layer == "paper" ? tms::outer_layer_count(c, R0) : 0;
   p.numerical_diameter = sc.sample.diameter;
-  p.body_half_extent = 0.5 * std::min(sc.sample.diameter, sc.sample.height);
+  p.body_half_extent = body_half_extent(sc, {});
   p.scaling = sc.thermal_scaling(p.numerical_diameter);
   p.unscaled_radius = R0;
   p.mean_radius = Rs;
@@ -189,12 +197,7 @@ void measure(Plan& p, const tms::Scenario& sc, Sim& sim, const tms::ParticleSet&
   if (!(p.green_overlap > 0)) p.green_overlap = 1e-3 * p.mean_radius;
   p.green_overlap = std::min(p.green_overlap, 0.5 * p.mean_radius);
   p.thermal_limit = sim.max_stable_heat_step();
-  if (sc.sample.source == "generate") {
-    p.body_half_extent = 0.5 * std::min(sc.sample.diameter, sc.sample.height);
-  } else {
-    const tms::Cylinder body = tms::bounding_cylinder(green, 0, 0);
-    p.body_half_extent = 0.5 * std::min(2.0 * body.radius, body.height);
-  }
+  p.body_half_extent = body_half_extent(sc, green);
   add_time_scales(p, sc);
 }
 

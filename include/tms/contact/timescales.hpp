@@ -308,13 +308,9 @@ TimeScaleReport time_scales_of(Sim& sim, double temperature, double max_coordina
   TimeScaleInput in;
   in.radius = p.radius[0];
   for (double r : p.radius) in.radius = std::fmin(in.radius, r);
-  Vec3 lo = p.position[0], hi = p.position[0];
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec3& x = p.position[i];
-    lo = {std::fmin(lo.x, x.x - p.radius[i]), std::fmin(lo.y, x.y - p.radius[i]), std::fmin(lo.z, x.z - p.radius[i])};
-    hi = {std::fmax(hi.x, x.x + p.radius[i]), std::fmax(hi.y, x.y + p.radius[i]), std::fmax(hi.z, x.z + p.radius[i])};
-  }
-  in.body_half_extent = 0.5 * std::fmin(hi.x - lo.x, std::fmin(hi.y - lo.y, hi.z - lo.z));
+  const ParticleBox box = bounding_box(p);
+  const Vec3 side = box.upper - box.lower;
+  in.body_half_extent = 0.5 * std::fmin(side.x, std::fmin(side.y, side.z));
   in.density = sim.config().density;
   in.mass_scale = sim.config().mass_scale;
   in.time_step = sim.time_step();

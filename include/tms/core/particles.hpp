@@ -2,6 +2,7 @@
 // consume) and the flags they carry. The backend-resident storage is tms/core/particle_arrays.hpp.
 #pragma once
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -80,5 +81,22 @@ struct ParticleSet {
     if (flags.size() < n) flags.resize(n, 0u);
   }
 };
+
+// The axis-aligned box [lower, upper] that holds the spheres (centres +- radii); for no particles, the
+// box from (-1, -1, -1) to (1, 1, 1) m (where tms/io/wall_vtk.hpp draws infinite walls about nothing).
+struct ParticleBox {
+  Vec3 lower, upper;
+};
+inline ParticleBox bounding_box(const ParticleSet& p) {
+  if (p.size() == 0) return {{-1, -1, -1}, {1, 1, 1}};
+  ParticleBox b{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double r = i < p.radius.size() ? p.radius[i] : 0.0;
+    const Vec3 x = p.position[i];
+    b.lower = {std::fmin(b.lower.x, x.x - r), std::fmin(b.lower.y, x.y - r), std::fmin(b.lower.z, x.z - r)};
+    b.upper = {std::fmax(b.upper.x, x.x + r), std::fmax(b.upper.y, x.y + r), std::fmax(b.upper.z, x.z + r)};
+  }
+  return b;
+}
 
 }  // namespace tms

@@ -30,21 +30,9 @@
 
 namespace tms {
 
-// The box [lower, upper] that holds the particles (centres +- radii), where infinite walls are drawn.
-struct DrawBox {
-  Vec3 lower, upper;
-};
-inline DrawBox bounding_box(const ParticleSet& p) {
-  if (p.size() == 0) return {{-1, -1, -1}, {1, 1, 1}};
-  DrawBox b{{HUGE_VAL, HUGE_VAL, HUGE_VAL}, {-HUGE_VAL, -HUGE_VAL, -HUGE_VAL}};
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double r = i < p.radius.size() ? p.radius[i] : 0.0;
-    const Vec3 x = p.position[i];
-    b.lower = {std::fmin(b.lower.x, x.x - r), std::fmin(b.lower.y, x.y - r), std::fmin(b.lower.z, x.z - r)};
-    b.upper = {std::fmax(b.upper.x, x.x + r), std::fmax(b.upper.y, x.y + r), std::fmax(b.upper.z, x.z + r)};
-  }
-  return b;
-}
+// The box about the particles where infinite walls are drawn: tms::bounding_box(particles)
+// (tms/core/particles.hpp).
+using DrawBox = ParticleBox;
 
 // The VTP text of the walls of `walls` (where they are now) with their reports (one per wall, in order;
 // empty: forces, load, pressure and heat flow written as 0).
