@@ -180,46 +180,96 @@ const tms::HertzMindlin::Params cloud_law = tms::HertzMindlin::make(1e8, 0.3, 0.
 
 TEST_CASE_TEMPLATE("Distributed: a colliding cloud that migrates across every slab boundary gives the one-rank bits", B, TMS_MPI_TEST_BACKENDS) {
   const Communicator world;
-  // A cloud whose particles also fall toward its centre (up to 2 m/s at the edge): it collides and
-  // packs, and the particles' order along the slab axis is shuffled.
-  tms::ParticleSet ps = tms_test::random_cloud(600, 1e-4, 7, 0.45);
-  tms::Vec3 centre{};
-  for (const tms::Vec3& x : ps.position) centre += (1.0 / static_cast<double>(ps.size())) * x;
-  const double half_width = std::cbrt(600 * 4.0 / 3.0 * 3.14159 * 1e-12 / 0.45) / 2;
-  for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] -= (2.0 / half_width) * (ps.position[i] - centre);
-  Cloud<B> one(B{}, ps, cloud_law, {}, cloud_config());
-  DistributedCloud<B> many(world, B{}, ps, cloud_law, {}, cloud_config(), {/*axis=*/0});
-  const std::vector<int> start = owners(many);
-  std::size_t most_contacts = 0;
-  for (int chunk = 0; chunk < 4; ++chunk) {
-    one.run(500);
-    many.run(500);
-    const auto cp = many.checkpoint();
-    const double energy = many.kinetic_energy();
-    const tms::Vec3 momentum = many.linear_momentum();
+  // Either balance: by particle count, and by measured cost (the cuts follow this machine's timings,
+  // which must change no bit).
+  const tms::distributed::Balance balances[] = {tms::distributed::Balance::particles,
+                                                tms::distributed::Balance::measured_cost};
+  for (const tms::distributed::Balance balance : balances) {
+    CAPTURE(static_cast<int>(balance));
+    // A cloud whose particles also fall toward its centre (up to 2 m/s at the edge): it collides and
+    // packs, and the particles' order along the slab axis is shuffled.
+    tms::ParticleSet ps = tms_test::random_cloud(600, 1e-4, 7, 0.45);
+    tms::Vec3 centre{};
+    for (const tms::Vec3& x : ps.position) centre += (1.0 / static_cast<double>(ps.size())) * x;
+    const double half_width = std::cbrt(600 * 4.0 / 3.0 * 3.14159 * 1e-12 / 0.45) / 2;
+    for (std::size_t i = 0; i < ps.size(); ++i) ps.velocity[i] -= (2.0 / half_width) * (ps.position[i] - centre);
+    Cloud<B> one(B{}, ps, cloud_law, {}, cloud_config());
+    tms::distributed::DistributedOptions options;
+    options.axis = 0;
+    options.balance = balance;
+    DistributedCloud<B> many(world, B{}, ps, cloud_law, {}, cloud_config(), options);
+    const std::vector<int> start = owners(many);
+    std::size_t most_contacts = 0;
+    for (int chunk = 0; chunk < 4; ++chunk) {
+      one.run(500);
+      many.run(500);
+      const auto cp = many.checkpoint();
+      const double energy = many.kinetic_energy();
+      const tms::Vec3 momentum = many.linear_momentum();
+      if (world.root()) {
+        CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
+        CHECK(same_bits(energy, one.kinetic_energy()));
+        CHECK(same_bits(momentum, one.linear_momentum()));
+        most_contacts = std::max(most_contacts, cp.contacts.size());
+      }
+    }
+    const std::vector<int> end = owners(many);
+    const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
+    const long long arrived = world.sum(static_cast<long long>(many.stats().arrived));
     if (world.root()) {
-      CHECK(checkpoint_difference(cp, one.checkpoint()) == "");
-      CHECK(same_bits(energy, one.kinetic_energy()));
-      CHECK(same_bits(momentum, one.linear_momentum()));
-      most_contacts = std::max(most_contacts, cp.contacts.size());
+      MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions, " << arrived
+                           << " particles changed owner, at most " << most_contacts << " live contacts");
+      CHECK(most_contacts > 200);  // a colliding cloud: the contacts' tangential springs travel with their pairs
+      CHECK(redistributions / world.size() > 20);
+      // Particles crossed every boundary (from a slab at or below it to one above, or back).
+      for (int b = 0; b + 1 < world.size(); ++b) {
+        std::size_t crossed = 0;
+        for (std::size_t g = 0; g < start.size(); ++g) crossed += (start[g] <= b) != (end[g] <= b);
+        CHECK_MESSAGE(crossed > 0, "no particle crossed the boundary between ranks " << b << " and " << b + 1);
+      }
+      if (world.size() > 1) CHECK(arrived > 0);
+    }
+    const long long weight = world.sum(many.stats().cost_weight);
+    if (world.root()) {
+      if (balance == tms::distributed::Balance::particles) CHECK(weight == world.size());
+      else CHECK(weight > world.size());  // measured: about 1024 a rank
     }
   }
-  const std::vector<int> end = owners(many);
-  const long long redistributions = world.sum(static_cast<long long>(many.stats().redistributions));
-  const long long arrived = world.sum(static_cast<long long>(many.stats().arrived));
-  if (world.root()) {
-    MESSAGE(world.size() << " ranks: " << redistributions / world.size() << " decompositions, " << arrived
-                         << " particles changed owner, at most " << most_contacts << " live contacts");
-    CHECK(most_contacts > 200);  // a colliding cloud: the contacts' tangential springs travel with their pairs
-    CHECK(redistributions / world.size() > 20);
-    // Particles crossed every boundary (from a slab at or below it to one above, or back).
-    for (int b = 0; b + 1 < world.size(); ++b) {
-      std::size_t crossed = 0;
-      for (std::size_t g = 0; g < start.size(); ++g) crossed += (start[g] <= b) != (end[g] <= b);
-      CHECK_MESSAGE(crossed > 0, "no particle crossed the boundary between ranks " << b << " and " << b + 1);
-    }
-    if (world.size() > 1) CHECK(arrived > 0);
+}
+
+TEST_CASE("Distributed: slabs balanced by an integer weight hold equal shares of the summed weight") {
+  const Communicator world;
+  // Rank r holds 100 particles at r * 100 + k (k = 0..99) along y, each weighing 3 r + 1.
+  std::vector<double> mine;
+  for (int k = 0; k < 100; ++k) mine.push_back(world.rank() * 100.0 + k);
+  const long long weight = 3LL * world.rank() + 1;
+  const auto slabs = tms::distributed::SlabDecomposition::balanced(world, 1, mine, 0.5, weight);
+  REQUIRE(slabs.ranks() == world.size());
+  long long total = 0;
+  for (int r = 0; r < world.size(); ++r) total += 100LL * (3LL * r + 1);
+  // The weight below each cut reaches its share (k + 1) total / ranks, and would not without the last
+  // particle below it: the cut sits just above the particle where the running sum crosses the share.
+  for (int k = 0; k + 1 < world.size(); ++k) {
+    long long below = 0, last = 0;
+    for (int r = 0; r < world.size(); ++r)
+      for (int j = 0; j < 100; ++j)
+        if (r * 100.0 + j < slabs.cuts()[k]) below += 3LL * r + 1, last = 3LL * r + 1;
+    const long long share = (k + 1LL) * total / world.size();
+    CHECK(below >= share);
+    CHECK(below - last < share);
   }
+  // By count (weight 1): every slab 100 particles, the cuts between the ranks' blocks.
+  const auto even = tms::distributed::SlabDecomposition::balanced(world, 1, mine, 0.5);
+  for (int k = 0; k + 1 < world.size(); ++k) {
+    CHECK(even.cuts()[k] > (k + 1) * 100.0 - 1.0);
+    CHECK(even.cuts()[k] <= (k + 1) * 100.0);
+  }
+  CHECK_THROWS_AS(tms::distributed::SlabDecomposition::balanced(world, 1, mine, 0.5, 0), std::invalid_argument);
+  // The measured cost's weight: rank r computed for r + 1 s over 100 particles, so its particles weigh
+  // 1024 (r + 1) / mean(r + 1) = 2048 (r + 1) / (R + 1); before anything is measured, 1.
+  const int R = world.size(), r = world.rank();
+  CHECK(tms::distributed::measured_cost_weight(world, r + 1.0, 100) == std::llround(2048.0 * (r + 1) / (R + 1)));
+  CHECK(tms::distributed::measured_cost_weight(world, 0.0, 100) == 1);
 }
 
 TEST_CASE_TEMPLATE("Distributed: the ghosts and the distributed neighbour list equal a brute-force pair list", B, TMS_MPI_TEST_BACKENDS) {

@@ -2,6 +2,9 @@
 // communicator it does not own (MPI_COMM_WORLD, or one split from it): reductions of a few numbers,
 // a broadcast, and the all-to-all exchange of byte buffers that migration and gathering are made of.
 // Every call here is collective: every rank of the communicator makes it, in the same order.
+// It keeps the wall time this rank has spent inside its MPI calls (waited(): waiting for the others
+// and moving bytes), shared by its copies: the measured-cost balance (DistributedOptions::balance)
+// takes a rank's compute time as its step time less this.
 // Host buffers only (a CUDA rank stages its data through the host; MPI need not be CUDA-aware).
 #pragma once
 
@@ -11,6 +14,7 @@
 #include <cstring>
 #include <exception>
 #include <limits>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -37,25 +41,27 @@ class Communicator {
   int size() const { return size_; }
   bool root() const { return rank_ == 0; }
   MPI_Comm comm() const { return comm_; }
+  // Seconds this rank has spent inside this communicator's (and its copies') MPI calls.
+  double waited() const { return *waited_; }
 
   // The largest / smallest / sum of each rank's value (NaN-safe max: a NaN anywhere gives NaN).
   double max(double v) const { return reduce(v, MPI_MAX); }
   double min(double v) const { return reduce(v, MPI_MIN); }
   long long sum(long long v) const {
     long long out = 0;
-    MPI_Allreduce(&v, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_);
+    timed([&] { MPI_Allreduce(&v, &out, 1, MPI_LONG_LONG, MPI_SUM, comm_); });
     return out;
   }
   // Element-wise sums of a vector of counts (every rank passes the same length).
   std::vector<long long> sum(const std::vector<long long>& v) const {
     std::vector<long long> out(v.size());
-    MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_LONG_LONG, MPI_SUM, comm_);
+    timed([&] { MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_LONG_LONG, MPI_SUM, comm_); });
     return out;
   }
   // The largest of each rank's flags, element-wise (bit or for 0/1 flags).
   std::vector<int> max(const std::vector<int>& v) const {
     std::vector<int> out(v.size());
-    MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_INT, MPI_MAX, comm_);
+    timed([&] { MPI_Allreduce(v.data(), out.data(), static_cast<int>(v.size()), MPI_INT, MPI_MAX, comm_); });
     return out;
   }
 
@@ -64,7 +70,7 @@ class Communicator {
   void broadcast(std::vector<T>& v, int from = 0) const {
     static_assert(std::is_trivially_copyable_v<T>);
     unsigned long long n = v.size();
-    MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, from, comm_);
+    timed([&] { MPI_Bcast(&n, 1, MPI_UNSIGNED_LONG_LONG, from, comm_); });
     v.resize(n);
     broadcast_bytes(v.data(), n * sizeof(T), from);
   }
@@ -89,7 +95,7 @@ class Communicator {
       throw std::logic_error("tms::distributed::Communicator::exchange: one buffer per rank expected");
     std::vector<long long> send_count(size_), recv_count(size_);
     for (int r = 0; r < size_; ++r) send_count[r] = static_cast<long long>(to[r].size() * sizeof(T));
-    MPI_Alltoall(send_count.data(), 1, MPI_LONG_LONG, recv_count.data(), 1, MPI_LONG_LONG, comm_);
+    timed([&] { MPI_Alltoall(send_count.data(), 1, MPI_LONG_LONG, recv_count.data(), 1, MPI_LONG_LONG, comm_); });
     std::vector<int> sc(size_), sd(size_), rc(size_), rd(size_);
     std::vector<char> send;
     long long s_total = 0, r_total = 0;
@@ -106,7 +112,7 @@ class Communicator {
     for (int r = 0; r < size_; ++r)
       if (!to[r].empty()) std::memcpy(send.data() + sd[r], to[r].data(), to[r].size() * sizeof(T));
     std::vector<T> out(static_cast<std::size_t>(r_total) / sizeof(T));
-    MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(), MPI_BYTE, comm_);
+    timed([&] { MPI_Alltoallv(send.data(), sc.data(), sd.data(), MPI_BYTE, out.data(), rc.data(), rd.data(), MPI_BYTE, comm_); });
     if (from_rank) {
       from_rank->assign(size_ + 1, 0);
       for (int r = 0; r < size_; ++r) (*from_rank)[r + 1] = (*from_rank)[r] + static_cast<std::size_t>(recv_count[r]) / sizeof(T);
@@ -138,7 +144,7 @@ class Communicator {
       MPI_Isend(send + send_offset[k], checked_int(static_cast<long long>(n)), MPI_BYTE, peers[k], tag, comm_,
                 &requests[peers.size() + k]);
     }
-    MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE);
+    timed([&] { MPI_Waitall(static_cast<int>(requests.size()), requests.data(), MPI_STATUSES_IGNORE); });
   }
 
  private:
@@ -146,14 +152,21 @@ class Communicator {
     // MPI_MAX/MPI_MIN do not define NaN; carry "some rank has NaN" beside the value.
     const bool nan = v != v;
     int any_nan = nan, any = 0;
-    MPI_Allreduce(&any_nan, &any, 1, MPI_INT, MPI_MAX, comm_);
+    timed([&] { MPI_Allreduce(&any_nan, &any, 1, MPI_INT, MPI_MAX, comm_); });
     if (any) return std::numeric_limits<double>::quiet_NaN();
     double out = 0;
-    MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, op, comm_);
+    timed([&] { MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, op, comm_); });
     return out;
   }
   void broadcast_bytes(void* data, std::size_t bytes, int from) const {
-    MPI_Bcast(data, checked_int(static_cast<long long>(bytes)), MPI_BYTE, from, comm_);
+    const int n = checked_int(static_cast<long long>(bytes));
+    timed([&] { MPI_Bcast(data, n, MPI_BYTE, from, comm_); });
+  }
+  template <class F>
+  void timed(F&& call) const {
+    const double start = MPI_Wtime();
+    call();
+    *waited_ += MPI_Wtime() - start;
   }
   static int checked_int(long long bytes) {
     if (bytes > std::numeric_limits<int>::max())
@@ -164,6 +177,7 @@ class Communicator {
 
   MPI_Comm comm_;
   int rank_ = 0, size_ = 1;
+  std::shared_ptr<double> waited_ = std::make_shared<double>(0.0);
 };
 
 // Where a rank runs: its rank among the ranks of the communicator that share its node (shared memory,

@@ -43,8 +43,20 @@
 
 namespace tms::distributed {
 
+// How the slabs' cuts are placed at each redistribution. Either way the results are the same bits: only
+// the speed differs.
+enum class Balance {
+  particles,  // each rank owns about the same number of particles (the same cuts on every run)
+  // each rank about the same compute time: the particles of rank r weigh its measured compute time per
+  // owned particle since the last redistribution (its step time less its time inside MPI calls), so the
+  // cuts move from the ranks that kept the others waiting; the first decomposition is by count. The cuts
+  // depend on the machine's timings, the results do not.
+  measured_cost,
+};
+
 struct DistributedOptions {
   int axis = -1;  // the slabs' axis (0: x, 1: y, 2: z); -1: the longest extent of the starting sample
+  Balance balance = Balance::particles;
 };
 
 // What the decomposition has done (this rank's part).
@@ -53,6 +65,11 @@ struct DistributionStats {
   std::size_t arrived = 0;               // particles this rank took over from another rank, in all
   std::size_t owned = 0, ghosts = 0;     // now
   std::size_t ghost_bytes_per_step = 0;  // what one ghost refresh sends from this rank [B]
+  // Balance::measured_cost: this rank's compute time over the steps before the last redistribution [s]
+  // and the weight per owned particle it gave (1: by count).
+  double measured_compute = 0;
+  long long cost_weight = 1;
+  double compute_since = 0;  // this rank's compute time since the last redistribution [s]
 };
 
 template <class B, class... Policies>
@@ -100,6 +117,7 @@ class DistributedSimulation {
   // ---- running (collective) ----------------------------------------------------------------------
   void step() {
     if (rebuild_due_) redistribute();
+    const double start = MPI_Wtime(), waited = comm_.waited();
     std::exception_ptr error;
     hooks_type hooks(comm_, backend_, &ghosts_, ids_, owned_, total_);
     try {
@@ -114,6 +132,7 @@ class DistributedSimulation {
     if constexpr (simulation_type::integrator_type::moves_particles)
       if (!error) due = local_->neighbor_list().needs_rebuild(backend_, raw(local_->arrays().position), local_->size());
     rebuild_due_ = settle(comm_, error, due);
+    stats_.compute_since += (MPI_Wtime() - start) - (comm_.waited() - waited);
     time_ = local_->time();
     steps_ = local_->step_count();
     if (config_.guard_interval && steps_ % config_.guard_interval == 0) guard();
@@ -277,6 +296,7 @@ class DistributedSimulation {
       throw std::invalid_argument("tms::distributed::DistributedOptions: axis = " + std::to_string(options.axis) +
                                   "; allowed: 0 (x), 1 (y), 2 (z) or -1 (the longest extent)");
     axis_ = comm_.broadcast_value(options.axis >= 0 ? options.axis : extent.longest_axis);
+    balance_ = options.balance;
     // The reach of the laws as the Simulation computes it (a Simulation of no particles).
     const simulation_type probe(backend_, ParticleSet{}, law_, heat_, local_config(0.0));
     width_ = (2.0 * rmax + probe.interaction_reach() + skin_) * (1.0 + 1e-9);
@@ -332,7 +352,7 @@ class DistributedSimulation {
                   const std::vector<WallMotionState>& motions, bool at_start) {
     std::vector<double> axis_values;
     for (std::size_t k : mine) axis_values.push_back(along(source.position[k], axis_));
-    decomposition_ = SlabDecomposition::balanced(comm_, axis_, axis_values, width_);
+    decomposition_ = SlabDecomposition::balanced(comm_, axis_, axis_values, width_, cost_weight(mine.size()));
     Migration<state_type> m = migrate<storage_type>(comm_, decomposition_, source, mine, ids, contacts, wall_contacts);
     stats_.arrived += m.arrived;
     ids_ = std::move(m.ids);
@@ -369,6 +389,15 @@ class DistributedSimulation {
       if (config_.check_heat_stability && (first_start || !simulation_type::heat_substepped)) check_heat_step();
   }
 
+  // The weight of each of this rank's `owned` particles for the next cuts (1 by count). Collective.
+  long long cost_weight(std::size_t owned) {
+    const bool measured = balance_ == Balance::measured_cost;
+    stats_.cost_weight = measured ? measured_cost_weight(comm_, stats_.compute_since, owned) : 1;
+    if (measured) stats_.measured_compute = stats_.compute_since;
+    stats_.compute_since = 0;
+    return stats_.cost_weight;
+  }
+
   Communicator comm_;
   B backend_;
   law_table_type law_;
@@ -389,6 +418,7 @@ class DistributedSimulation {
   std::size_t total_ = 0, steps_ = 0;
   double time_ = 0, skin_ = 0, width_ = 0;
   int axis_ = 0;
+  Balance balance_ = Balance::particles;
   bool rebuild_due_ = false;
 };
 

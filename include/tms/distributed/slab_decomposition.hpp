@@ -1,6 +1,7 @@
 // tms/distributed/slab_decomposition.hpp: the sample cut into one slab per rank along one axis, the
-// cuts placed so that each slab holds about the same number of particles (found by bisection on the
-// cut positions with a global count per round, so no rank ever sees all the coordinates).
+// cuts placed so that each slab holds about the same number of particles, or the same measured cost
+// (found by bisection on the cut positions with a global count per round, so no rank ever sees all the
+// coordinates).
 //
 // Rank r owns the particles whose coordinate a along the axis lies in [cut[r-1], cut[r]) (the first
 // slab reaches -infinity, the last +infinity) and holds as ghosts the others' particles within the
@@ -33,9 +34,13 @@ class SlabDecomposition {
       : axis_(axis), cuts_(std::move(cuts)), width_(ghost_width) {}
 
   // Cuts that balance the particle count: coordinates are each rank's owned particles' positions along
-  // `axis`. Collective. Throws (on every rank) if a coordinate is NaN or infinite.
+  // `axis`. With weight w (this rank's particles each count w >= 1, an integer so that every rank sums
+  // the same totals exactly and finds the same cuts): cuts that balance the summed weight instead.
+  // Collective. Throws (on every rank) if a coordinate is NaN or infinite.
   static SlabDecomposition balanced(const Communicator& comm, int axis, std::vector<double> coordinates,
-                                    double ghost_width) {
+                                    double ghost_width, long long weight = 1) {
+    if (weight < 1)
+      throw std::invalid_argument("tms::distributed::SlabDecomposition: weight " + std::to_string(weight) + " < 1");
     int bad = 0;
     for (double a : coordinates) bad |= !std::isfinite(a);
     if (comm.max(static_cast<double>(bad)) > 0)
@@ -43,11 +48,11 @@ class SlabDecomposition {
                                "unstable (a time step too large for the contact stiffness or an invalid input)");
     std::sort(coordinates.begin(), coordinates.end());
     const int ranks = comm.size();
-    const long long total = comm.sum(static_cast<long long>(coordinates.size()));
+    const long long total = comm.sum(static_cast<long long>(coordinates.size()) * weight);
     double lo = comm.min(coordinates.empty() ? HUGE_VAL : coordinates.front());
     double hi = comm.max(coordinates.empty() ? -HUGE_VAL : coordinates.back());
     if (total == 0) lo = hi = 0.0;
-    // Each cut k: the smallest position with at least (k + 1) total / ranks particles below it, to
+    // Each cut k: the smallest position with at least (k + 1) total / ranks particles (weight) below it, to
     // within 2^-60 of the extent (bisection, all cuts at once: one reduction per round).
     std::vector<double> below(ranks > 1 ? ranks - 1 : 0, lo), above(below.size(), hi);
     std::vector<long long> target(below.size());
@@ -57,7 +62,7 @@ class SlabDecomposition {
       std::vector<double> mid(below.size());
       for (std::size_t k = 0; k < below.size(); ++k) {
         mid[k] = 0.5 * (below[k] + above[k]);
-        count[k] = std::lower_bound(coordinates.begin(), coordinates.end(), mid[k]) - coordinates.begin();
+        count[k] = (std::lower_bound(coordinates.begin(), coordinates.end(), mid[k]) - coordinates.begin()) * weight;
       }
       count = comm.sum(count);
       for (std::size_t k = 0; k < below.size(); ++k) (count[k] < target[k] ? below[k] : above[k]) = mid[k];
@@ -90,6 +95,19 @@ class SlabDecomposition {
   std::vector<double> cuts_;
   double width_ = 0;
 };
+
+// Balance::measured_cost's weight of each of this rank's `owned` particles: 1024 x its compute time per
+// particle (compute_seconds over owned) over the mean of every rank's, at least 1; 1 while no rank has
+// measured anything (the start). The times are summed as integer microseconds, so that every rank sees
+// the same totals. Collective.
+inline long long measured_cost_weight(const Communicator& comm, double compute_seconds, std::size_t owned) {
+  const long long mine = std::llround(compute_seconds * 1e6);
+  const long long all = comm.sum(mine), particles = comm.sum(static_cast<long long>(owned));
+  if (all <= 0 || owned == 0) return 1;
+  const double per_particle = static_cast<double>(mine) / static_cast<double>(owned);
+  const double mean = static_cast<double>(all) / static_cast<double>(particles);
+  return std::max(1LL, std::llround(1024.0 * per_particle / mean));
+}
 
 // The starting sample (root's particles): its largest radius and the axis of its longest extent
 // (0: x, 1: y, 2: z), which the slabs cut across unless told otherwise.
