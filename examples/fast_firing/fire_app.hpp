@@ -130,6 +130,14 @@ struct Model {
     if constexpr (WithWalls) return Sim(lead..., law, heat, cfg, walls);
     else return Sim(lead..., law, heat, cfg);
   }
+#if defined(TMS_FIRE_WITH_MPI)
+  // The same with a DistributedSimulation's options last (mpi::distribution()).
+  template <class D, class... Lead>
+  D make_distributed(const tms::distributed::DistributedOptions& options, const Lead&... lead) const {
+    if constexpr (WithWalls) return D(lead..., law, heat, cfg, walls, options);
+    else return D(lead..., law, heat, cfg, options);
+  }
+#endif
 };
 
 // `resolved` is the scenario as TOML (tms::scenario_to_toml(sc)): printed by the dry run, written as
@@ -234,7 +242,11 @@ int run_with(const B& backend, const Options& opt, const tms::Scenario& sc, cons
   if (!resuming) tms::write_file_atomic(folder.path() / resolved_file, resolved);
   if (!opt.quiet) {
     if (!prepared.empty()) err << "tms-fire: " << prepared << "\n";
-    err << start_line(backend, plan, static_cast<double>(sim.memory_bytes()), sim.size()) << plan.time_scales;
+    err << start_line(backend, plan, static_cast<double>(sim.memory_bytes()), sim.size());
+#if defined(TMS_FIRE_WITH_MPI)
+    err << mpi::distribution_line(sim.distributed());
+#endif
+    err << plan.time_scales;
   }
 
   // 5. the run, its outputs and the summary
@@ -277,8 +289,9 @@ int serve_with(const B& backend, const Options& opt, const tms::Scenario& sc) {
   const M model(sc, plan, setup.environment_temperature, setup.wall_placement);
   std::optional<D> d;
   try {  // what rank 0 passes is read; a failure here is every rank's
-    if (setup.resuming) d.emplace(model.template make<D>(mpi::world(), backend, tms::Checkpoint<State>{}));
-    else d.emplace(model.template make<D>(mpi::world(), backend, tms::ParticleSet{}));
+    if (setup.resuming)
+      d.emplace(model.template make_distributed<D>(mpi::distribution(), mpi::world(), backend, tms::Checkpoint<State>{}));
+    else d.emplace(model.template make_distributed<D>(mpi::distribution(), mpi::world(), backend, tms::ParticleSet{}));
   } catch (...) {
     return mpi::wait_for_quit();
   }

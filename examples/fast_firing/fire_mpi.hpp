@@ -140,6 +140,23 @@ std::string pieces_part(const D& d, const std::filesystem::path& dir, std::size_
   return text;
 }
 
+// tms-fire's decomposition: slabs across the sample's longest extent, balanced by measured cost (a firing's
+// hot rim sinters at several times the cost per pair of its cold core). The results are the same bits under
+// any balance; only the speed differs (docs/distributed.md).
+inline tms::distributed::DistributedOptions distribution() {
+  tms::distributed::DistributedOptions o;
+  o.balance = tms::distributed::Balance::measured_cost;
+  return o;
+}
+// The start-up report's line for it, on more than one rank (empty on one); rank 0's alone (no collective).
+template <class D>
+std::string distribution_line(const D& d) {
+  if (world().size() < 2) return {};
+  const char* axis[] = {"x", "y", "z"};
+  return "tms-fire: " + std::to_string(world().size()) + " MPI ranks, slabs along " + axis[d.decomposition().axis()] +
+         ", balanced by measured compute time at each migration (the same bits as one rank)\n";
+}
+
 // ---- rank 0's Sim ------------------------------------------------------------------------------
 // What run_with and FiringRun use of a tms::Simulation, over a DistributedSimulation D: each call that
 // needs the whole system orders the other ranks to join it. The observers (tms/analysis/, the tables,
@@ -165,7 +182,9 @@ class Firing {
 
   // As tms::Simulation's constructors (a ParticleSet or a Checkpoint, read on this rank only). Collective.
   template <class Input, class... Rest>
-  Firing(const backend_type& backend, const Input& input, Rest&&... rest) : d_(world(), backend, input, std::forward<Rest>(rest)...) {}
+  Firing(const backend_type& backend, const Input& input, Rest&&... rest)
+      : d_(world(), backend, input, std::forward<Rest>(rest)..., distribution()) {}
+  const D& distributed() const { return d_; }
 
   void step() {
     order(Command::step);
