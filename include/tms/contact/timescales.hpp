@@ -216,7 +216,8 @@ inline TimeScaleReport time_scales(const TmsContact<>::Params& law, const TimeSc
              ? std::string("negligible\n")
              : detail::format_line("NOT negligible where the whole body sinters at once (a hot start, a hold): its interior "
                                    "lags; S_m <= %.2g makes it so (the elastic step falls as sqrt(S_m)); a firing paced by "
-                                   "its heating feels less (docs/sintering.md, \"Inertia\")\n",
+                                   "its heating feels less, not nothing: at 43 the paper-size 1350 C firing lagged 25 "
+                                   "points of density at 350 s, at 1.4 under 0.5 %% against 0.43 (docs/VALIDATION.md)\n",
                                    r.body_mass_scale_limit);
   }
   t += detail::format_line("  Henrich bound m <= 8.6e-11 R^8/(gamma_s Delta_b^2) = %.3g kg, i.e. S_m <= %.3g: %s\n",
