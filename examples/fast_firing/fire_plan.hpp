@@ -49,37 +49,55 @@ struct Plan {
 // A dry run generates samples up to this many particles (seconds) and estimates larger ones.
 inline constexpr double dry_run_generate_limit = 20000;
 
+// The powders of a scenario as the time scales see them: [material]'s and [powder2]'s radius (a read
+// sample's smallest particle for the first), density and moduli.
+struct Powder {
+  double radius, density, youngs_modulus, poisson_ratio;
+};
+inline std::vector<Powder> powders_of(const tms::Scenario& sc, const tms::ParticleSet* read = nullptr) {
+  double radius = sc.sample.particle_radius * sc.sample.radius_scale;
+  if (read) radius = *std::min_element(read->radius.begin(), read->radius.end());
+  std::vector<Powder> powders{{radius, sc.material.density, sc.material.youngs_modulus, sc.material.poisson_ratio}};
+  if (sc.powder2.volume_fraction > 0)
+    powders.push_back({sc.powder2.particle_radius * sc.sample.radius_scale, sc.powder2.density, sc.powder2.youngs_modulus,
+                       sc.powder2.poisson_ratio});
+  return powders;
+}
+// A read sample, for what "auto" needs of it ([sample] source = "file"); refuses an empty one.
+inline tms::ParticleSet read_for_auto(const tms::Scenario& sc, const char* key) {
+  tms::ParticleSet p = tms::io::read_particle_csv(sc.sample.file, sc.furnace.initial_temperature);
+  if (p.size() == 0) throw tms::ScenarioError(std::string(key) + " = \"auto\": " + sc.sample.file + " holds no particle");
+  return p;
+}
+// One powder's time scales at the hold temperature, at mass scaling S_m, for a body of half extent L (0: none).
+inline tms::TimeScaleReport powder_time_scales(const tms::Scenario& sc, const Powder& q, double mass_scale, double L) {
+  tms::TimeScaleInput in;
+  in.radius = q.radius;
+  in.density = q.density;
+  in.mass_scale = mass_scale;
+  in.time_step = 1e-9;  // a step the report accepts: the bounds are what is asked for
+  in.temperature = sc.furnace.hold_temperature;
+  in.green_overlap = std::max(2.0 * q.radius * (sc.sample.radius_scale - 1.0) / sc.sample.radius_scale, 1e-3 * q.radius);
+  in.body_half_extent = L;
+  return tms::time_scales(make_law(sc, q.youngs_modulus, q.poisson_ratio, q.youngs_modulus, q.poisson_ratio), in);
+}
+
 // [time] time_step = "auto": the step from the time scales of each powder (tms::time_step_bound: half the
 // elastic limit, a twentieth of the sintering time at the start, 2 K of a ramp per step; the heat
 // equation takes its own sub-steps), then the largest step below that bound on which every output time
 // falls (tms::round_time_step over their common period). Sets sc.time.time_step and returns the reason.
 inline std::string choose_time_step(tms::Scenario& sc) {
-  // the powders: [material]'s and [powder2]'s radius (the smallest particle binds), density and moduli
-  struct Powder {
-    double radius, density, youngs_modulus, poisson_ratio;
-  };
   std::vector<Powder> powders;
-  double radius = sc.sample.particle_radius * sc.sample.radius_scale;
   if (sc.sample.source == "file") {
-    const tms::ParticleSet p = tms::io::read_particle_csv(sc.sample.file, sc.furnace.initial_temperature);
-    if (p.size() == 0) throw tms::ScenarioError("[time] time_step = \"auto\": " + sc.sample.file + " holds no particle");
-    radius = *std::min_element(p.radius.begin(), p.radius.end());
+    const tms::ParticleSet p = read_for_auto(sc, "[time] time_step");
+    powders = powders_of(sc, &p);
+  } else {
+    powders = powders_of(sc);
   }
-  powders.push_back({radius, sc.material.density, sc.material.youngs_modulus, sc.material.poisson_ratio});
-  if (sc.powder2.volume_fraction > 0)
-    powders.push_back({sc.powder2.particle_radius * sc.sample.radius_scale, sc.powder2.density, sc.powder2.youngs_modulus,
-                       sc.powder2.poisson_ratio});
   tms::TimeStepBound bound{HUGE_VAL, ""};
   for (const Powder& q : powders) {
-    tms::TimeScaleInput in;
-    in.radius = q.radius;
-    in.density = q.density;
-    in.mass_scale = sc.scaling.mass_scale;
-    in.time_step = 1e-9;  // a step the report accepts: the bound is what is asked for
-    in.temperature = sc.furnace.hold_temperature;
-    in.green_overlap = std::max(2.0 * q.radius * (sc.sample.radius_scale - 1.0) / sc.sample.radius_scale, 1e-3 * q.radius);
-    const auto law = make_law(sc, q.youngs_modulus, q.poisson_ratio, q.youngs_modulus, q.poisson_ratio);
-    const tms::TimeStepBound b = tms::time_step_bound(tms::time_scales(law, in), tms::TimeStepRule{}, sc.furnace.heating_rate);
+    const tms::TimeStepBound b =
+        tms::time_step_bound(powder_time_scales(sc, q, sc.scaling.mass_scale, 0.0), tms::TimeStepRule{}, sc.furnace.heating_rate);
     if (b.value < bound.value) bound = b;
   }
   // The outputs' common period (in microseconds): every output time must be a whole number of steps.
@@ -136,6 +154,50 @@ inline double body_half_extent(const tms::Scenario& sc, const tms::ParticleSet& 
   if (sc.sample.source == "generate") return 0.5 * std::min(sc.sample.diameter, sc.sample.height);
   const tms::Cylinder body = tms::bounding_cylinder(green, 0, 0);
   return 0.5 * std::min(2.0 * body.radius, body.height);
+}
+
+// [scaling] mass_scale = "auto": the largest S_m, at most the paper's 1.8e19, at which the body's inertia
+// fraction (the time-scale report's (L/2R)^2 m*/c_n over the time to delta_max, at the hold temperature,
+// for the powder that has the most) is at most a target: tms::body_inertia_threshold (0.1) for a body that
+// starts at or above T_min (a hot start: the whole body sinters at once), firing_body_fraction for one
+// that heats from below it (the heating front paces it). The fraction is proportional to S_m. Rounded down
+// to two digits; sets sc.scaling.mass_scale and returns the reason.
+inline constexpr double paper_mass_scale = 1.8e19;
+// The paper-size 1350 C firing at fraction 1.4 (S_m 5.7e17) was within 0.5 % of the one at 0.43 in bulk
+// density at 150 s and within 0.2 % from 300 s (docs/VALIDATION.md, "The mass scaling's inertia at paper size").
+inline constexpr double firing_body_fraction = 1.4;
+inline std::string choose_mass_scale(tms::Scenario& sc) {
+  std::vector<Powder> powders;
+  double L = 0;
+  if (sc.sample.source == "file") {
+    const tms::ParticleSet p = read_for_auto(sc, "[scaling] mass_scale");
+    powders = powders_of(sc, &p);
+    L = body_half_extent(sc, p);
+  } else {
+    powders = powders_of(sc);
+    L = body_half_extent(sc, {});
+  }
+  double fraction = 0;
+  for (const Powder& q : powders)
+    fraction = std::max(fraction, powder_time_scales(sc, q, paper_mass_scale, L).body_inertial_fraction);
+  const bool hot_start = sc.furnace.initial_temperature >= sc.sintering.minimum_temperature;
+  const double target = hot_start ? tms::body_inertia_threshold : firing_body_fraction;
+  double S = paper_mass_scale;
+  if (fraction > target) {
+    const double exact = paper_mass_scale * target / fraction;
+    const double unit = std::pow(10.0, std::floor(std::log10(exact)) - 1.0);  // two significant digits, rounded down
+    S = std::max(1.0, std::floor(exact / unit) * unit);
+  }
+  sc.scaling.mass_scale = S;
+  auto g3 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return std::string(b);
+  };
+  return "mass scaling \"auto\": S_m = " + g3(S) + ", where the body's inertia fraction is " + g3(fraction * S / paper_mass_scale) +
+         " (estimated from the green overlap; at most " + g3(target) + (hot_start ? " for a hot start" : " for a firing from below T_min") +
+         (S < paper_mass_scale ? "; " + g3(fraction) + " at the paper's 1.8e19" : "; 1.8e19, the paper's, is the largest allowed") +
+         "; docs/fast_firing.md, \"The mass scaling\")";
 }
 
 // The dry run's estimates for a generated sample too large to generate: counts from the packing

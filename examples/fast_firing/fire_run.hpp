@@ -62,6 +62,11 @@ inline tms::Scenario resolve_scenario(const Options& opt) {
   const std::string where = opt.sets.empty() ? (opt.scenario_file.empty() ? "default scenario" : opt.scenario_file)
                                               : "scenario with --set";
   tms::validate_scenario(s, where);
+  if (s.scaling.mass_scale == 0) {  // "auto": first, since the step follows from it
+    const std::string why = choose_mass_scale(s);
+    if (!opt.quiet) *opt.err << "tms-fire: " << why << "\n";
+    tms::validate_scenario(s, where + " (" + why + ")");
+  }
   if (s.time.time_step == 0) {  // "auto": chosen now, so that scenario.resolved.toml holds the number
     const std::string why = choose_time_step(s);
     if (!opt.quiet) *opt.err << "tms-fire: " << why << "\n";

@@ -167,6 +167,49 @@ TEST_CASE("tms-fire: a short run writes every output, consistently") {
   CHECK_FALSE(std::filesystem::exists(d / "dry"));
 }
 
+TEST_CASE("tms-fire: mass_scale = \"auto\" takes the largest two-digit S_m whose body inertia fraction meets its target") {
+  // The time-scale report's body fraction (L/2R)^2 m*/c_n / t(delta_max) of the scenario's powder and body at S_m.
+  auto fraction = [](const tms::Scenario& sc, double S) {
+    const double R = sc.sample.particle_radius * sc.sample.radius_scale;
+    tms::TimeScaleInput in;
+    in.radius = R;
+    in.density = sc.material.density;
+    in.mass_scale = S;
+    in.time_step = 1e-9;
+    in.temperature = sc.furnace.hold_temperature;
+    in.green_overlap = std::max(2.0 * R * (sc.sample.radius_scale - 1.0) / sc.sample.radius_scale, 1e-3 * R);
+    in.body_half_extent = 0.5 * std::min(sc.sample.diameter, sc.sample.height);
+    return tms::time_scales(fire::make_law(sc), in).body_inertial_fraction;
+  };
+  auto resolved = [](std::vector<std::string> sets) {
+    fire::Options o;
+    o.quiet = true;
+    o.sets = std::move(sets);
+    return fire::resolve_scenario(o);
+  };
+  // S is the largest number of two significant digits with fraction(S) <= target (the fraction is linear in S).
+  auto largest = [&](const tms::Scenario& sc, double target) {
+    const double S = sc.scaling.mass_scale, unit = std::pow(10.0, std::floor(std::log10(S)) - 1.0);
+    CHECK(std::abs(S / unit - std::round(S / unit)) < 1e-9);
+    CHECK(fraction(sc, S) <= target);
+    CHECK(fraction(sc, S + unit) > target);
+  };
+  // The default scenario (3 um, fired from 25 C): 0.8 at the paper's S_m, below a firing's 1.4: the paper's 1.8e19.
+  const tms::Scenario a = resolved({"scaling.mass_scale=auto"});
+  CHECK(a.scaling.mass_scale == 1.8e19);
+  CHECK(fraction(a, 1.8e19) == tms_test::rel(0.8).epsilon(0.05));
+  // The same body started hot (at the hold temperature, above T_min): the whole body sinters at once, target 0.1.
+  const tms::Scenario b = resolved({"scaling.mass_scale=auto", "furnace.initial_temperature=1623.15"});
+  CHECK(b.scaling.mass_scale < 1.8e19);
+  largest(b, tms::body_inertia_threshold);
+  // A 9 um body fired from cold: target 1.4.
+  const tms::Scenario c = resolved({"scaling.mass_scale=auto", "sample.diameter=9e-6", "sample.height=9e-6"});
+  CHECK(c.scaling.mass_scale < 1.8e19);
+  largest(c, fire::firing_body_fraction);
+  // A number stays what it is.
+  CHECK(resolved({"scaling.mass_scale=1e18"}).scaling.mass_scale == 1e18);
+}
+
 TEST_CASE("tms-fire: an interrupted run resumes bit-identically") {
   const auto d = tms_test_fire::dir("resume");
   fire::Options o;

@@ -95,7 +95,7 @@ struct Scenario {
     double normalising_length_factor = 1.0;  // L = factor * R (1: paper, 2: MUSEN)
   } heat;
   struct Scaling {
-    double mass_scale = 1.8e19;             // S_m
+    double mass_scale = 1.8e19;             // S_m; 0: "auto", chosen from the body's inertia (fire_plan.hpp)
     double experimental_diameter = 0.02;    // d_exp [m]
     double area_scaling = 0.0;              // S_a (0: d_num / d_exp)
     double length_scaling = 0.0;            // S_l (0: (d_num / d_exp)^2)
@@ -305,7 +305,12 @@ void visit_fields(Scenario& s, F&& f) {
   num("heat", "lambda_max", &h.lambda_max, "", 0, 1, false, false, "delta/L above which f_res = 1");
   num("heat", "normalising_length_factor", &h.normalising_length_factor, "", 0, 10, true, false, "L = factor * R (1: paper, 2: MUSEN)");
   auto& k = s.scaling;
-  num("scaling", "mass_scale", &k.mass_scale, "", 1, 1e25, false, false, "S_m, mechanical mass scaling");
+  {
+    ScenarioField x{"scaling", "mass_scale", &k.mass_scale, "", 1, 1e25, false, false, nullptr,
+                    "S_m, mechanical mass scaling, or \"auto\": from the body's inertia (docs/fast_firing.md, \"The mass scaling\")",
+                    "auto"};
+    f(static_cast<const ScenarioField&>(x));
+  }
   num("scaling", "experimental_diameter", &k.experimental_diameter, "m", 0, 10, true, false, "d_exp, the experimental sample the numerical one stands for");
   num("scaling", "area_scaling", &k.area_scaling, "", 0, 1, false, false, "S_a (0: d_num / d_exp)");
   num("scaling", "length_scaling", &k.length_scaling, "", 0, 1, false, false, "S_l (0: (d_num / d_exp)^2)");
