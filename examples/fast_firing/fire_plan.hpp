@@ -54,20 +54,28 @@ inline constexpr double dry_run_generate_limit = 20000;
 struct Powder {
   double radius, density, youngs_modulus, poisson_ratio;
 };
-inline std::vector<Powder> powders_of(const tms::Scenario& sc, const tms::ParticleSet* read = nullptr) {
+// What an "auto" of `key` reads of the scenario before the run: its powders and the body's half extent L
+// (body_half_extent, below). A read sample ([sample] source = "file") is read for them; an empty one refused.
+struct AutoInputs {
+  std::vector<Powder> powders;
+  double body_half_extent = 0;
+};
+inline double body_half_extent(const tms::Scenario& sc, const tms::ParticleSet& green);
+inline AutoInputs auto_inputs(const tms::Scenario& sc, const char* key) {
+  tms::ParticleSet read;
   double radius = sc.sample.particle_radius * sc.sample.radius_scale;
-  if (read) radius = *std::min_element(read->radius.begin(), read->radius.end());
-  std::vector<Powder> powders{{radius, sc.material.density, sc.material.youngs_modulus, sc.material.poisson_ratio}};
+  if (sc.sample.source == "file") {
+    read = tms::io::read_particle_csv(sc.sample.file, sc.furnace.initial_temperature);
+    if (read.size() == 0) throw tms::ScenarioError(std::string(key) + " = \"auto\": " + sc.sample.file + " holds no particle");
+    radius = *std::min_element(read.radius.begin(), read.radius.end());
+  }
+  AutoInputs a;
+  a.powders.push_back({radius, sc.material.density, sc.material.youngs_modulus, sc.material.poisson_ratio});
   if (sc.powder2.volume_fraction > 0)
-    powders.push_back({sc.powder2.particle_radius * sc.sample.radius_scale, sc.powder2.density, sc.powder2.youngs_modulus,
-                       sc.powder2.poisson_ratio});
-  return powders;
-}
-// A read sample, for what "auto" needs of it ([sample] source = "file"); refuses an empty one.
-inline tms::ParticleSet read_for_auto(const tms::Scenario& sc, const char* key) {
-  tms::ParticleSet p = tms::io::read_particle_csv(sc.sample.file, sc.furnace.initial_temperature);
-  if (p.size() == 0) throw tms::ScenarioError(std::string(key) + " = \"auto\": " + sc.sample.file + " holds no particle");
-  return p;
+    a.powders.push_back({sc.powder2.particle_radius * sc.sample.radius_scale, sc.powder2.density, sc.powder2.youngs_modulus,
+                         sc.powder2.poisson_ratio});
+  a.body_half_extent = body_half_extent(sc, read);
+  return a;
 }
 // One powder's time scales at the hold temperature, at mass scaling S_m, for a body of half extent L (0: none).
 inline tms::TimeScaleReport powder_time_scales(const tms::Scenario& sc, const Powder& q, double mass_scale, double L) {
@@ -87,15 +95,8 @@ inline tms::TimeScaleReport powder_time_scales(const tms::Scenario& sc, const Po
 // equation takes its own sub-steps), then the largest step below that bound on which every output time
 // falls (tms::round_time_step over their common period). Sets sc.time.time_step and returns the reason.
 inline std::string choose_time_step(tms::Scenario& sc) {
-  std::vector<Powder> powders;
-  if (sc.sample.source == "file") {
-    const tms::ParticleSet p = read_for_auto(sc, "[time] time_step");
-    powders = powders_of(sc, &p);
-  } else {
-    powders = powders_of(sc);
-  }
   tms::TimeStepBound bound{HUGE_VAL, ""};
-  for (const Powder& q : powders) {
+  for (const Powder& q : auto_inputs(sc, "[time] time_step").powders) {
     const tms::TimeStepBound b =
         tms::time_step_bound(powder_time_scales(sc, q, sc.scaling.mass_scale, 0.0), tms::TimeStepRule{}, sc.furnace.heating_rate);
     if (b.value < bound.value) bound = b;
@@ -162,24 +163,15 @@ inline double body_half_extent(const tms::Scenario& sc, const tms::ParticleSet& 
 // starts at or above T_min (a hot start: the whole body sinters at once), firing_body_fraction for one
 // that heats from below it (the heating front paces it). The fraction is proportional to S_m. Rounded down
 // to two digits; sets sc.scaling.mass_scale and returns the reason.
-inline constexpr double paper_mass_scale = 1.8e19;
+inline const double paper_mass_scale = tms::Scenario{}.scaling.mass_scale;  // the paper's 1.8e19, the default
 // The paper-size 1350 C firing at fraction 1.4 (S_m 5.7e17) was within 0.5 % of the one at 0.43 in bulk
 // density at 150 s and within 0.2 % from 300 s (docs/VALIDATION.md, "The mass scaling's inertia at paper size").
 inline constexpr double firing_body_fraction = 1.4;
 inline std::string choose_mass_scale(tms::Scenario& sc) {
-  std::vector<Powder> powders;
-  double L = 0;
-  if (sc.sample.source == "file") {
-    const tms::ParticleSet p = read_for_auto(sc, "[scaling] mass_scale");
-    powders = powders_of(sc, &p);
-    L = body_half_extent(sc, p);
-  } else {
-    powders = powders_of(sc);
-    L = body_half_extent(sc, {});
-  }
+  const AutoInputs a = auto_inputs(sc, "[scaling] mass_scale");
   double fraction = 0;
-  for (const Powder& q : powders)
-    fraction = std::max(fraction, powder_time_scales(sc, q, paper_mass_scale, L).body_inertial_fraction);
+  for (const Powder& q : a.powders)
+    fraction = std::max(fraction, powder_time_scales(sc, q, paper_mass_scale, a.body_half_extent).body_inertial_fraction);
   const bool hot_start = sc.furnace.initial_temperature >= sc.sintering.minimum_temperature;
   const double target = hot_start ? tms::body_inertia_threshold : firing_body_fraction;
   double S = paper_mass_scale;
@@ -189,14 +181,12 @@ inline std::string choose_mass_scale(tms::Scenario& sc) {
     S = std::max(1.0, std::floor(exact / unit) * unit);
   }
   sc.scaling.mass_scale = S;
-  auto g3 = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return std::string(b);
-  };
-  return "mass scaling \"auto\": S_m = " + g3(S) + ", where the body's inertia fraction is " + g3(fraction * S / paper_mass_scale) +
-         " (estimated from the green overlap; at most " + g3(target) + (hot_start ? " for a hot start" : " for a firing from below T_min") +
-         (S < paper_mass_scale ? "; " + g3(fraction) + " at the paper's 1.8e19" : "; 1.8e19, the paper's, is the largest allowed") +
+  using tms::detail::format_line;
+  return format_line("mass scaling \"auto\": S_m = %.3g, where the body's inertia fraction is %.3g (estimated from the green "
+                     "overlap; at most %.3g for %s; ",
+                     S, fraction * S / paper_mass_scale, target, hot_start ? "a hot start" : "a firing from below T_min") +
+         (S < paper_mass_scale ? format_line("%.3g at the paper's %.2g", fraction, paper_mass_scale)
+                               : format_line("%.2g, the paper's, is the largest allowed", paper_mass_scale)) +
          "; docs/fast_firing.md, \"The mass scaling\")";
 }
 
